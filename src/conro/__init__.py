@@ -1,0 +1,31 @@
+"""conro: the FEATURE controller for CONRO self-reconfigurable robots.
+
+The public names are loaded lazily (PEP 562) so that `import conro.core` pulls in the
+controller alone: it must stay importable without the model, simulator or CLI (and
+their dependencies), e.g. on a module's microcontroller.
+"""
+
+__version__ = "0.1.0"  # kept equal to pyproject's version by a test
+
+_LAZY = {
+    "configuration": "conro.model",
+    "Configuration": "conro.model",
+    "ConfigurationError": "conro.model",
+}
+
+__all__ = ["__version__", *_LAZY]
+
+
+def __getattr__(name):
+    module = _LAZY.get(name)
+    if module is None:
+        raise AttributeError(f"module 'conro' has no attribute {name!r}")
+    import importlib
+
+    value = getattr(importlib.import_module(module), name)
+    globals()[name] = value  # later look-ups skip __getattr__
+    return value
+
+
+def __dir__():
+    return sorted(set(globals()) | set(_LAZY))

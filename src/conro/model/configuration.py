@@ -1,0 +1,298 @@
+"""Configurations: named modules and the links between them (SPEC section 3).
+
+A Configuration is immutable and always valid: every constructor and every "with/without"
+method checks the rules and raises ConfigurationError naming the offending item.  It is
+the observer's global view; controllers never see it.
+
+Storage is one 4-slot list per module (slot c holds the Link on connector number c, or
+None).  That answers "what is on this connector" in O(1), detects a connector used twice
+while building, and stays linear for million-module robots.  Slot lists are never
+mutated once a Configuration is built, so derived configurations share the untouched
+ones (copy-on-write).
+"""
+
+from collections.abc import Mapping
+
+from conro.core.ports import FEMALE, NAMES
+from conro.model._bulk import gc_paused
+from conro.model.connectors import check_letter
+from conro.model.errors import ConfigurationError
+from conro.model.links import Link, parse_link
+from conro.model.names import check_module_name
+
+__all__ = ["Configuration", "ConfigurationError"]
+
+_INDEX = {letter: i for i, letter in enumerate(NAMES)}
+
+
+class Configuration:
+    """A valid set of named modules and links.
+
+    `modules` and `links` are sorted lists (links as canonical text, male end first);
+    `components()` gives the connected components.
+    """
+
+    __slots__ = ("_slots", "_nlinks", "_cache")
+
+    def __init__(self, modules=(), links=()):
+        if isinstance(modules, str):
+            raise ConfigurationError(f"modules must be a list of names, not the string {modules!r}")
+        if isinstance(links, str):
+            raise ConfigurationError(f"links must be a list of links, not the string {links!r}")
+        slots = {}
+        self._slots = slots
+        self._nlinks = 0
+        self._cache = {}
+        with gc_paused():
+            for name in modules:
+                check_module_name(name)
+                if name in slots:
+                    raise ConfigurationError(f"duplicate module name {name!r}")
+                slots[name] = [None, None, None, None]
+            attach = self._attach
+            for item in links:
+                attach(item if type(item) is Link else parse_link(item), item)
+
+    @classmethod
+    def _wrap(cls, slots, nlinks):
+        self = object.__new__(cls)
+        self._slots = slots
+        self._nlinks = nlinks
+        self._cache = {}
+        return self
+
+    @classmethod
+    def from_dict(cls, spec):
+        """From {"modules": [...], "links": [...]} ("links" may be left out)."""
+        if not isinstance(spec, Mapping):
+            raise ConfigurationError(
+                f"a configuration is a dict with 'modules' and 'links', not {spec!r}"
+            )
+        for key in spec:
+            if key not in ("modules", "links"):
+                raise ConfigurationError(
+                    f"unknown key {key!r} in configuration (expected 'modules' and 'links')"
+                )
+        if "modules" not in spec:
+            raise ConfigurationError("configuration has no 'modules' list")
+        modules, links = spec["modules"], spec.get("links", [])
+        if not isinstance(modules, list | tuple):
+            raise ConfigurationError(f"'modules' must be a list of names, not {modules!r}")
+        if not isinstance(links, list | tuple):
+            raise ConfigurationError(f"'links' must be a list of links, not {links!r}")
+        return cls(modules, links)
+
+    # -- building blocks ------------------------------------------------------------
+
+    def _attach(self, link, given=None):
+        """Record `link` in the (still private, mutable) slot lists."""
+        slots = self._slots
+        male, c, female = link
+        male_slot, female_slot = slots.get(male), slots.get(female)
+        i = _INDEX[c]
+        if male_slot is None or female_slot is None or male_slot[i] or female_slot[FEMALE]:
+            self._refuse(link, given)
+        male_slot[i] = link
+        female_slot[FEMALE] = link
+        self._nlinks += 1
+
+    def _refuse(self, link, given):
+        """Raise the error that explains why `link` cannot be attached (the slow path)."""
+        slots = self._slots
+        given = str(link) if given is None else str(given)
+        male, c, female = link
+        for name in (male, female):
+            if name not in slots:
+                raise ConfigurationError(f"link {given!r} names unknown module {name!r}")
+        for name, i in ((male, _INDEX[c]), (female, FEMALE)):
+            old = slots[name][i]
+            if old is not None:
+                if old == link:
+                    raise ConfigurationError(f"link {given!r} is given twice")
+                raise ConfigurationError(
+                    f"connector {name}.{NAMES[i]} is used by two links: {str(old)!r} and {given!r}"
+                )
+        raise AssertionError("_refuse called for an attachable link")
+
+    def _check_module(self, name):
+        if name not in self._slots:
+            raise ConfigurationError(f"unknown module {name!r}")
+        return self._slots[name]
+
+    def _iter_links(self):
+        # Each link sits in exactly one male slot (1..3) of its male module.
+        for slot in self._slots.values():
+            for i in (1, 2, 3):
+                if slot[i] is not None:
+                    yield slot[i]
+
+    # -- the SPEC section 10 view -------------------------------------------------
+
+    @property
+    def modules(self):
+        """Sorted list of module names (a fresh list: callers may modify it)."""
+        if "modules" not in self._cache:
+            self._cache["modules"] = sorted(self._slots)
+        return list(self._cache["modules"])
+
+    @property
+    def links(self):
+        """Sorted list of canonical link texts, male end first: 'm1.f-m2.b'."""
+        if "links" not in self._cache:
+            self._cache["links"] = sorted(str(link) for link in self._iter_links())
+        return list(self._cache["links"])
+
+    def components(self):
+        """Connected components: a sorted list of sorted lists of module names."""
+        slots = self._slots
+        seen = set()
+        result = []
+        for start in slots:
+            if start in seen:
+                continue
+            seen.add(start)
+            stack, comp = [start], []
+            while stack:
+                m = stack.pop()
+                comp.append(m)
+                for link in slots[m]:
+                    if link is not None:
+                        other = link[2] if link[0] == m else link[0]
+                        if other not in seen:
+                            seen.add(other)
+                            stack.append(other)
+            comp.sort()
+            result.append(comp)
+        result.sort()
+        return result
+
+    # -- helpers for hosts and observers -------------------------------------------
+
+    def link_objects(self):
+        """The Link objects, in the order of `.links`."""
+        return sorted(self._iter_links(), key=str)
+
+    def neighbours(self, module):
+        """{connector letter: (other module, other connector letter)} for linked connectors."""
+        result = {}
+        for i, link in enumerate(self._check_module(module)):
+            if link is not None:
+                if i == FEMALE:
+                    result[NAMES[i]] = (link[0], link[1])
+                else:
+                    result[NAMES[i]] = (link[2], NAMES[FEMALE])
+        return result
+
+    def link_at(self, module, connector):
+        """The Link on `module`'s connector (a letter), or None if it is free."""
+        slot = self._check_module(module)
+        return slot[_INDEX[check_letter(connector)]]
+
+    def free_connectors(self, module):
+        """Letters of `module`'s connectors that carry no link, in b, l, r, f order."""
+        return [NAMES[i] for i, link in enumerate(self._check_module(module)) if link is None]
+
+    def component_of(self, module):
+        """Sorted names of the modules connected to `module` (itself included)."""
+        self._check_module(module)
+        for comp in self.components():
+            if module in comp:
+                return comp
+        raise AssertionError("unreachable")
+
+    def has_link(self, link):
+        link = parse_link(link)
+        slot = self._slots.get(link[0])
+        return slot is not None and slot[_INDEX[link[1]]] == link
+
+    def to_dict(self):
+        """{"modules": [...], "links": [...]}: what `from_dict` (and conro.configuration) take."""
+        return {"modules": self.modules, "links": self.links}
+
+    # -- derived configurations (each validated, self unchanged) -------------------
+
+    def with_link(self, link):
+        link = parse_link(link)
+        slots = dict(self._slots)
+        new = Configuration._wrap(slots, self._nlinks)
+        for name in (link[0], link[2]):
+            if name in slots:
+                slots[name] = list(slots[name])
+        new._attach(link)
+        return new
+
+    def without_link(self, link):
+        given = link
+        link = parse_link(link)
+        if not self.has_link(link):
+            raise ConfigurationError(f"link {str(given)!r} is not in the configuration")
+        slots = dict(self._slots)
+        male, female = list(slots[link[0]]), list(slots[link[2]])
+        male[_INDEX[link[1]]] = None
+        female[FEMALE] = None
+        slots[link[0]], slots[link[2]] = male, female
+        return Configuration._wrap(slots, self._nlinks - 1)
+
+    def with_module(self, name, links=()):
+        """A new module `name`, joined by `links` (each must have `name` as one end)."""
+        check_module_name(name)
+        if name in self._slots:
+            raise ConfigurationError(f"duplicate module name {name!r}")
+        if isinstance(links, str):
+            links = [links]
+        slots = dict(self._slots)
+        slots[name] = [None, None, None, None]
+        new = Configuration._wrap(slots, self._nlinks)
+        for item in links:
+            link = parse_link(item)
+            if name not in (link[0], link[2]):
+                raise ConfigurationError(
+                    f"link {str(item)!r} of new module {name!r} does not join {name!r}"
+                )
+            other = link[2] if link[0] == name else link[0]
+            if other in slots:
+                slots[other] = list(slots[other])
+            new._attach(link, item)
+        return new
+
+    def without_module(self, name):
+        """The configuration without module `name` and all its links."""
+        slot = self._check_module(name)
+        slots = dict(self._slots)
+        del slots[name]
+        removed = 0
+        for i, link in enumerate(slot):
+            if link is not None:
+                other = link[2] if i != FEMALE else link[0]
+                other_slot = list(slots[other])
+                other_slot[FEMALE if i != FEMALE else _INDEX[link[1]]] = None
+                slots[other] = other_slot
+                removed += 1
+        return Configuration._wrap(slots, self._nlinks - removed)
+
+    # -- value behaviour -------------------------------------------------------------
+
+    def __len__(self):
+        return len(self._slots)
+
+    def __contains__(self, module):
+        return module in self._slots
+
+    @property
+    def link_count(self):
+        return self._nlinks
+
+    def __eq__(self, other):
+        if not isinstance(other, Configuration):
+            return NotImplemented
+        return self._slots == other._slots
+
+    def __hash__(self):
+        if "hash" not in self._cache:
+            self._cache["hash"] = hash((frozenset(self._slots), frozenset(self._iter_links())))
+        return self._cache["hash"]
+
+    def __repr__(self):
+        if len(self._slots) <= 12:
+            return f"Configuration(modules={self.modules!r}, links={self.links!r})"
+        return f"<Configuration: {len(self._slots)} modules, {self._nlinks} links>"

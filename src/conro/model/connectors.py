@@ -1,0 +1,96 @@
+"""Connector letters, the female/male rule, and ports (module, connector).
+
+The numbering itself is owned by conro.core.ports (the controller uses the numbers);
+this module only adds the letter-level view that users, links and observers use.
+"""
+
+from conro.core.ports import CONNECTORS, FEMALE, MALES, NAMES, B, F, L, R, index, is_male
+from conro.model.errors import ConfigurationError
+from conro.model.names import check_module_name
+
+__all__ = [
+    "B",
+    "L",
+    "R",
+    "F",
+    "CONNECTORS",
+    "FEMALE",
+    "MALES",
+    "NAMES",
+    "LETTERS",
+    "FEMALE_LETTER",
+    "MALE_LETTERS",
+    "index",
+    "is_male",
+    "letter",
+    "is_male_letter",
+    "check_letter",
+    "Port",
+    "parse_port",
+]
+
+LETTERS = tuple(NAMES)  # ('b', 'l', 'r', 'f'), in connector-number order
+FEMALE_LETTER = NAMES[FEMALE]  # 'b'
+MALE_LETTERS = tuple(NAMES[c] for c in MALES)  # ('l', 'r', 'f')
+
+
+def letter(c):
+    """Letter of connector number `c`."""
+    return NAMES[c]
+
+
+def check_letter(text):
+    """Return `text` if it is a connector letter, else raise ConfigurationError naming it."""
+    if not isinstance(text, str) or len(text) != 1 or text not in NAMES:
+        raise ConfigurationError(
+            f"unknown connector {text!r} (expected one of {', '.join(LETTERS)})"
+        )
+    return text
+
+
+def is_male_letter(text):
+    return is_male(index(check_letter(text)))
+
+
+class Port(tuple):
+    """One connector of one named module, e.g. Port('m1', 'f'), written 'm1.f'.
+
+    A tuple so that ports are cheap, immutable, hashable and sortable.
+    """
+
+    __slots__ = ()
+
+    def __new__(cls, module, connector):
+        return tuple.__new__(cls, (check_module_name(module), check_letter(connector)))
+
+    @property
+    def module(self):
+        return self[0]
+
+    @property
+    def connector(self):
+        """The connector letter."""
+        return self[1]
+
+    @property
+    def index(self):
+        """The connector number used by the controller (conro.core.ports)."""
+        return NAMES.index(self[1])
+
+    @property
+    def is_male(self):
+        return self[1] != FEMALE_LETTER
+
+    def __str__(self):
+        return f"{self[0]}.{self[1]}"
+
+    def __repr__(self):
+        return f"Port({str(self)!r})"
+
+
+def parse_port(text):
+    """Port from 'module.c'; ConfigurationError naming the text otherwise."""
+    if not isinstance(text, str) or text.count(".") != 1:
+        raise ConfigurationError(f"malformed port {text!r}: expected module.connector, e.g. 'm1.f'")
+    module, connector = text.split(".")
+    return Port(module, connector)

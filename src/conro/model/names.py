@@ -1,0 +1,26 @@
+"""The rule for module names.
+
+Names exist for users and observers only (controllers never see them).  They must be
+usable inside the link notation `A.f-B.b`, so they may not contain the two separators
+'.' and '-', nor whitespace (which would make scenario files ambiguous).
+"""
+
+import re
+
+from conro.model.errors import ConfigurationError
+
+_NAME = re.compile(r"[^\s.\-]+")
+
+
+def is_module_name(name):
+    return isinstance(name, str) and _NAME.fullmatch(name) is not None
+
+
+def check_module_name(name):
+    """Return `name` if it is a valid module name, else raise ConfigurationError naming it."""
+    if not is_module_name(name):
+        raise ConfigurationError(
+            f"invalid module name {name!r}: a name is a non-empty string without '.', '-' or "
+            "whitespace"
+        )
+    return name

@@ -1,0 +1,139 @@
+"""The named shapes of SPEC section 3, with their exact module names.
+
+A shape is given as text: "quadruped", or "snake:5" for the sized ones.  SHAPES is the
+table that `conro shapes` prints, so the CLI and the builders cannot disagree.
+"""
+
+import re
+
+from conro.model.configuration import Configuration
+from conro.model.errors import ConfigurationError
+from conro.model.links import Link
+
+
+def _snake(n):
+    names = [f"m{i}" for i in range(1, n + 1)]
+    return names, [Link._trusted(names[i], "f", names[i + 1]) for i in range(n - 1)]
+
+
+def _loop(n):
+    names, links = _snake(n)
+    return names, links + [Link._trusted(names[-1], "f", names[0])]
+
+
+def _legged(spine):
+    # Spine s1..sK joined front to back, with a left leg Li and a right leg Ri on each si.
+    names, links = [], []
+    for i in range(1, spine + 1):
+        s, left, right = f"s{i}", f"L{i}", f"R{i}"
+        names += [s, left, right]
+        links += [Link._trusted(s, "l", left), Link._trusted(s, "r", right)]
+        if i > 1:
+            links.append(Link._trusted(f"s{i - 1}", "f", s))
+    return names, links
+
+
+class Shape:
+    """One entry of the shape table."""
+
+    __slots__ = ("name", "usage", "min_size", "modules", "links", "description", "_build")
+
+    def __init__(self, name, usage, min_size, modules, links, description, build):
+        self.name = name
+        self.usage = usage  # how it is written: "snake:N" or "quadruped"
+        self.min_size = min_size  # None for shapes that take no size
+        self.modules = modules  # module count, as text ("N" for sized shapes)
+        self.links = links  # link count, as text
+        self.description = description
+        self._build = build
+
+    def build(self, size=None):
+        names, links = self._build(size) if self.min_size is not None else self._build()
+        return Configuration(names, links)
+
+
+SHAPES = {
+    "snake": Shape(
+        name="snake",
+        usage="snake:N",
+        min_size=1,
+        modules="N",
+        links="N-1",
+        description="chain m1..mN, m{i}.f-m{i+1}.b; m1 is the head",
+        build=_snake,
+    ),
+    "quadruped": Shape(
+        name="quadruped",
+        usage="quadruped",
+        min_size=None,
+        modules="6",
+        links="5",
+        description="spine s1-s2, legs L1, R1 on s1 and L2, R2 on s2",
+        build=lambda: _legged(2),
+    ),
+    "hexapod": Shape(
+        name="hexapod",
+        usage="hexapod",
+        min_size=None,
+        modules="9",
+        links="8",
+        description="spine s1-s2-s3, legs Li, Ri on each si",
+        build=lambda: _legged(3),
+    ),
+    "tshape": Shape(
+        name="tshape",
+        usage="tshape",
+        min_size=None,
+        modules="3",
+        links="2",
+        description="s1 with L1 on its left and R1 on its right connector",
+        build=lambda: (
+            ["s1", "L1", "R1"],
+            [Link._trusted("s1", "l", "L1"), Link._trusted("s1", "r", "R1")],
+        ),
+    ),
+    "loop": Shape(
+        name="loop",
+        usage="loop:N",
+        min_size=2,
+        modules="N",
+        links="N",
+        description="ring m1..mN, m{i}.f-m{i+1}.b and mN.f-m1.b",
+        build=_loop,
+    ),
+}
+
+_USAGES = ", ".join(shape.usage for shape in SHAPES.values())
+
+
+def parse_shape(spec):
+    """(Shape, size or None) from text such as 'snake:5'; ConfigurationError naming it."""
+    if not isinstance(spec, str):
+        raise ConfigurationError(f"shape {spec!r} is not a string (expected one of {_USAGES})")
+    name, sep, size_text = spec.partition(":")
+    shape = SHAPES.get(name)
+    if shape is None:
+        raise ConfigurationError(f"unknown shape {spec!r} (expected one of {_USAGES})")
+    if shape.min_size is None:
+        if sep:
+            raise ConfigurationError(f"shape {spec!r} takes no size: write {shape.usage!r}")
+        return shape, None
+    if not sep:
+        raise ConfigurationError(f"shape {spec!r} needs a size: write {shape.usage!r}")
+    # Digits only: no signs, spaces or underscores that int() would quietly accept.
+    if not re.fullmatch(r"[0-9]+", size_text):
+        raise ConfigurationError(
+            f"shape {spec!r}: size {size_text!r} is not a whole number >= {shape.min_size}"
+        )
+    size = int(size_text)
+    if size < shape.min_size:
+        raise ConfigurationError(
+            f"shape {spec!r}: size must be >= {shape.min_size} for {shape.usage}"
+        )
+    return shape, size
+
+
+def shape(spec):
+    """The Configuration of a shape given as text, e.g. shape('snake:5')."""
+    s, size = parse_shape(spec)
+    return s.build(size)
