@@ -1,0 +1,39 @@
+"""What a controller asks its host to do.  Every action is a tuple (OP, a, b).
+
+    (LINE, c, level)      set the outgoing handshake line of connector c to 0 or 1
+    (SEND, c, frame)      put the bytes `frame` on the outgoing line of c (8N1 serial)
+    (PROBE, mask, None)   emit one narrow probing pulse on every connector whose bit is set
+    (TIMER, key, delay)   call on_timer(key) after `delay` local seconds
+    (JOINT, joint, step)  move joint PITCH or YAW to step 0..254
+    (DOCK, c, None)       engage the docking latch of connector c
+    (UNDOCK, c, None)     release connector c
+    (NOTE, what, detail)  tell whoever watches (observer, log); no effect on the robot
+
+Constants are plain ints so that the host's dispatch is one comparison, on MicroPython too.
+"""
+
+LINE = 1
+SEND = 2
+PROBE = 3
+TIMER = 4
+JOINT = 5
+DOCK = 6
+UNDOCK = 7
+NOTE = 8
+
+OP_NAMES = {
+    LINE: "line",
+    SEND: "send",
+    PROBE: "probe",
+    TIMER: "timer",
+    JOINT: "joint",
+    DOCK: "dock",
+    UNDOCK: "undock",
+    NOTE: "note",
+}
+
+# Timer keys: key = token * 8 + slot.  Slots 0..3 belong to the link layer of connector
+# 0..3, slot 4 is the probing tick.  The token lets the controller ignore a timer it
+# has since replaced, so the host never needs to cancel anything.
+SLOT_PROBE = 4
+SLOTS = 8

@@ -1,0 +1,61 @@
+"""Frames on the wire: the bytes one module sends to its neighbour.
+
+    byte 0        header: message kind (6 bits) << 2 | fresh bit << 1 | sequence bit
+    bytes 1..n    payload, laid out by the message kind (docs/protocol.md)
+    last byte     CRC-8 (polynomial 0x07) over header and payload
+
+The sequence bit is the alternating bit of the link layer: a frame that is sent again
+after its acknowledgement went missing is recognised and not delivered twice.  The fresh
+bit marks the first frame after the sender (re)found the link, so that a receiver that
+never noticed the break does not take it for a copy.  A frame
+that does not decode is dropped and counted by the caller, never raised.
+"""
+
+MAX_FRAME = 48  # bytes; the receiver's data timeout allows for a frame this long
+
+# Message kinds.  Later layers (negotiation, collaboration) add theirs to this table.
+K_PING = 1  # probing by communication: an empty message that proves the link
+K_APP = 2  # opaque payload handed up to whoever asked the link layer to send it
+
+KIND_NAMES = {K_PING: "ping", K_APP: "app"}
+
+
+def _crc8_table():
+    table = []
+    for byte in range(256):
+        crc = byte
+        for _ in range(8):
+            crc = ((crc << 1) ^ 0x07) & 0xFF if crc & 0x80 else (crc << 1) & 0xFF
+        table.append(crc)
+    return bytes(table)
+
+
+_CRC = _crc8_table()
+
+
+def crc8(data, end):
+    crc = 0
+    for i in range(end):
+        crc = _CRC[crc ^ data[i]]
+    return crc
+
+
+def encode_frame(kind, seq, payload=b"", fresh=0):
+    n = len(payload) + 2
+    if n > MAX_FRAME:
+        raise ValueError("frame of %d bytes exceeds MAX_FRAME" % n)
+    body = bytes((((kind & 0x3F) << 2) | ((fresh & 1) << 1) | (seq & 1),)) + bytes(payload)
+    return body + bytes((crc8(body, n - 1),))
+
+
+def decode_frame(data):
+    """(kind, seq, fresh, payload) of a well-formed frame, or None."""
+    n = len(data)
+    if n < 2 or n > MAX_FRAME or crc8(data, n - 1) != data[n - 1]:
+        return None
+    h = data[0]
+    return h >> 2, h & 1, (h >> 1) & 1, bytes(data[1 : n - 1])
+
+
+def kind_name(kind):
+    return KIND_NAMES.get(kind, "kind%d" % kind)

@@ -1,0 +1,1 @@
+"""The deterministic discrete-event simulator that hosts N module controllers."""

@@ -1,0 +1,29 @@
+"""Glue from the model (names, Link objects) to the world's port numbers."""
+
+from ..core.params import LinkParams
+from ..core.ports import B, index
+from ..model import Configuration, configuration, parse_link
+from .world import World
+
+
+def link_ports(link):
+    """(male module, male connector, female module, back connector) of a link or its text."""
+    link = parse_link(link)
+    return (link[0], index(link[1]), link[2], B)
+
+
+def make_world(robot, params=None, seed=0, observer=None, **kw):
+    """A world hosting one controller per module of `robot` (a Configuration or a spec)."""
+    cfg = robot if isinstance(robot, Configuration) else configuration(robot)
+    links = [link_ports(link) for link in cfg.link_objects()]
+    return World(cfg.modules, links, params or LinkParams(), seed=seed, observer=observer, **kw)
+
+
+def schedule(world, t, what, arg):
+    """world.schedule with links given as text: attach/detach 'A.f-B.b', add (name, [links])."""
+    if what in ("attach", "detach"):
+        arg = link_ports(arg)
+    elif what == "add":
+        name, links = arg
+        arg = (name, [link_ports(link) for link in links])
+    world.schedule(t, what, arg)

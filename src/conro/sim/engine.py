@@ -1,0 +1,34 @@
+"""A discrete-event engine in the style of SimPy's core: a heap of (time, seq, ...) tuples.
+
+The sequence number makes ties deterministic (first scheduled, first served) and keeps
+the heap from ever comparing the payload.  No callbacks, no generators: the host that owns
+the engine pops entries and dispatches on their kind itself, which is what makes the hot
+loop cheap.
+"""
+
+import heapq
+
+
+class Engine:
+    __slots__ = ("heap", "seq", "now")
+
+    def __init__(self):
+        self.heap = []
+        self.seq = 0
+        self.now = 0.0
+
+    def at(self, t, kind, i, a=None, b=None):
+        """Schedule event `kind` for module `i` at absolute time t."""
+        self.seq += 1
+        heapq.heappush(self.heap, (t, self.seq, kind, i, a, b))
+
+    def pop(self):
+        entry = heapq.heappop(self.heap)
+        self.now = entry[0]
+        return entry
+
+    def peek_time(self):
+        return self.heap[0][0] if self.heap else None
+
+    def __len__(self):
+        return len(self.heap)

@@ -1,0 +1,117 @@
+"""The handshake link layer: T1 to an absent neighbour, frame timing, loss noticed, the filter."""
+
+from hypothesis import given
+from hypothesis import strategies as st
+
+from conro.core import actions as A
+from conro.core.controller import Controller
+from conro.core.params import LinkParams
+from conro.core.ports import F, L
+from conro.core.wire import MAX_FRAME, decode_frame, encode_frame
+from conro.sim.build import make_world
+from conro.sim.observer import Observer
+
+PARAMS = LinkParams()
+
+
+def records(world, ev, who=None):
+    return [r for r in world.obs.records if r["ev"] == ev and (who is None or r["m"] == who)]
+
+
+def quiet_pair(seed=3, **kw):
+    world = make_world("snake:2", params=LinkParams(**kw), seed=seed, observer=Observer(frames=True))
+    world.run(1.0)
+    return world
+
+
+def test_handshake_to_an_absent_neighbour_times_out_after_t1():
+    world = quiet_pair()
+    world.schedule(1.0, "send", ("m1", L, b"anyone?"))  # nothing is linked to m1.l
+    world.run(2.0)
+    (absent,) = records(world, "absent", "m1")
+    # T1 is counted on m1's own clock, which drifts by at most drift_ppm.
+    assert abs(absent["t"] - 1.0 - PARAMS.t1) <= PARAMS.t1 * 2e-4
+    assert records(world, "frame_sent") == []
+
+
+def test_frame_to_a_present_neighbour_arrives_after_its_byte_time():
+    world = quiet_pair()
+    payload = bytes(range(20))
+    world.schedule(1.0, "send", ("m1", F, payload))
+    world.run(2.0)
+    (sent,) = records(world, "frame_sent", "m1")
+    (arrived,) = records(world, "frame_arrived", "m2")
+    n = len(payload) + 2  # header and CRC
+    assert sent["n"] == arrived["n"] == n
+    assert abs(arrived["t"] - sent["t"] - n * 10 / PARAMS.baud) < 1e-9
+    # Before the data: request and answer edges (one bit time each) and T3.
+    assert abs(sent["t"] - 1.0 - (2 * PARAMS.bit + PARAMS.t3)) < 1e-6
+    (app,) = records(world, "app", "m2")
+    assert app["data"] == payload.hex()
+    assert world.controller("m1").sent == 1
+    assert world.controller("m2").received == 1
+
+
+def test_a_frame_lost_to_loss_is_noticed_by_the_sender_and_sent_again():
+    for seed in range(50):
+        world = quiet_pair(seed=seed, loss=0.5)
+        world.schedule(1.0, "send", ("m1", F, b"x"))
+        world.run(3.0)
+        lost = records(world, "frame_lost", "m1")
+        if lost:
+            break
+    else:
+        raise AssertionError("no seed lost the frame")
+    retries = records(world, "retry", "m1")
+    assert retries and retries[0]["t"] > lost[0]["t"]
+    # Noticed right after the acknowledgement window, long before T1 + T2.
+    assert retries[0]["t"] - lost[0]["t"] < PARAMS.t1
+    delivered = records(world, "app", "m2")
+    gave_up = records(world, "gave_up", "m1")
+    assert len(delivered) == 1 or gave_up  # delivered exactly once, or the sender knows
+
+
+def test_simultaneous_requests_deliver_each_frame_exactly_once():
+    world = quiet_pair(seed=5)
+    world.schedule(1.0, "send", ("m1", F, b"left"))
+    world.schedule(1.0, "send", ("m2", 0, b"right"))
+    world.run(3.0)
+    assert [r["data"] for r in records(world, "app", "m2")] == [b"left".hex()]
+    assert [r["data"] for r in records(world, "app", "m1")] == [b"right".hex()]
+
+
+def test_probing_pulses_never_reach_the_controller_as_data():
+    world = quiet_pair()
+    world.run(30.0)
+    for name in ("m1", "m2"):
+        ctl = world.controller(name)
+        assert ctl.received == 0 and ctl.bad_frames == 0
+        assert ctl.topology == world.true_topology(name)
+
+
+def test_a_frame_that_does_not_decode_is_dropped_and_counted():
+    ctl = Controller(1, PARAMS)
+    ctl.start(0.0)
+    good = encode_frame(2, 0, b"abc")
+    for bad in (b"", b"\x01", good[:-1] + bytes([good[-1] ^ 1]), b"\xff" * (MAX_FRAME + 1)):
+        acts = ctl.on_frame(0.1, F, bad)
+        assert all(op == A.NOTE for op, _, _ in acts)
+    assert ctl.bad_frames == 4 and ctl.received == 0
+
+
+@given(
+    kind=st.integers(0, 63),
+    seq=st.integers(0, 1),
+    fresh=st.integers(0, 1),
+    payload=st.binary(max_size=MAX_FRAME - 2),
+)
+def test_wire_round_trip(kind, seq, fresh, payload):
+    frame = encode_frame(kind, seq, payload, fresh)
+    assert decode_frame(frame) == (kind, seq, fresh, payload)
+
+
+@given(payload=st.binary(min_size=1, max_size=MAX_FRAME - 2), bit=st.integers(0, 7))
+def test_a_single_flipped_bit_is_caught(payload, bit):
+    frame = bytearray(encode_frame(2, 1, payload))
+    frame[len(frame) // 2] ^= 1 << bit
+    assert decode_frame(bytes(frame)) is None
