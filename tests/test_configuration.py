@@ -1,4 +1,4 @@
-"""Configuration: explicit input, every refusal of SPEC section 3, components, helpers."""
+"""Configuration: explicit input, every refusal of the rules, components, helpers."""
 
 import pytest
 

@@ -1,4 +1,4 @@
-"""The five shapes of SPEC section 3, with their exact names and links."""
+"""The five named shapes, with their exact names and links."""
 
 import pytest
 

@@ -1,1 +1,1 @@
-"""The `conro` command line (SPEC section 8)."""
+"""The `conro` command line."""

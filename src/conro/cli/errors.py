@@ -1,4 +1,4 @@
-"""How the CLI reports bad user input: one line on stderr and exit code 2 (SPEC section 8)."""
+"""How the CLI reports bad user input: one line on stderr and exit code 2."""
 
 import sys
 

@@ -1,4 +1,4 @@
-"""Configurations: named modules and the links between them (SPEC section 3).
+"""Configurations: named modules and the links between them.
 
 A Configuration is immutable and always valid: every constructor and every "with/without"
 method checks the rules and raises ConfigurationError naming the offending item.  It is
@@ -13,7 +13,7 @@ ones (copy-on-write).
 
 from collections.abc import Mapping
 
-from conro.core.ports import FEMALE, NAMES
+from conro.core.ports import FEMALE, MALES, NAMES
 from conro.model._bulk import gc_paused
 from conro.model.connectors import check_letter
 from conro.model.errors import ConfigurationError
@@ -120,13 +120,13 @@ class Configuration:
         return self._slots[name]
 
     def _iter_links(self):
-        # Each link sits in exactly one male slot (1..3) of its male module.
+        # Each link sits in exactly one male slot of its male module.
         for slot in self._slots.values():
-            for i in (1, 2, 3):
+            for i in MALES:
                 if slot[i] is not None:
                     yield slot[i]
 
-    # -- the SPEC section 10 view -------------------------------------------------
+    # -- the public view: modules, links, components -------------------------------
 
     @property
     def modules(self):

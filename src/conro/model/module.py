@@ -1,4 +1,4 @@
-"""The internal state of one CONRO module, as SPEC section 2 defines it.
+"""The internal state of one CONRO module: joints and message counts.
 
 Hosts and observers keep one ModuleState per module; `__slots__` because a simulated
 robot may have a great many of them.

@@ -1,4 +1,4 @@
-"""The named shapes of SPEC section 3, with their exact module names.
+"""The named shapes of the product contract, with their exact module names.
 
 A shape is given as text: "quadruped", or "snake:5" for the sized ones.  SHAPES is the
 table that `conro shapes` prints, so the CLI and the builders cannot disagree.
