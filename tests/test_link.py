@@ -15,7 +15,7 @@ PARAMS = LinkParams()
 
 
 def records(world, ev, who=None):
-    return [r for r in world.obs.records if r["ev"] == ev and (who is None or r["m"] == who)]
+    return [r for r in world.obs.dicts() if r["ev"] == ev and (who is None or r["m"] == who)]
 
 
 def quiet_pair(seed=3, **kw):

@@ -45,7 +45,7 @@ class Controller:
     def __init__(self, seed, params):
         self.p = params
         self.rng = Rng(seed)
-        self.link = Link(self, params)
+        self.link = None  # the handshake machines, made on the first communication
         self.prober = Prober(params)
         # on_probe(now, c): a probing pulse arrived on c.  It only records evidence, so it
         # is the prober's own method: the host's most frequent call takes one hop.
@@ -76,17 +76,17 @@ class Controller:
         if slot >= 4:
             return EMPTY  # no other timers yet
         out = self._out = []
-        self.link.on_timer(now, slot, key >> 3, out)
+        self._link().on_timer(now, slot, key >> 3, out)
         return out
 
     def on_line(self, now, c, level):
         out = self._out = []
-        self.link.on_line(now, c, level, out)
+        self._link().on_line(now, c, level, out)
         return out
 
     def on_frame(self, now, c, data):
         out = self._out = []
-        self.link.on_frame(now, c, data, out)
+        self._link().on_frame(now, c, data, out)
         return out
 
     def on_task(self, now, task):
@@ -95,23 +95,32 @@ class Controller:
 
     def send(self, now, c, payload):
         out = self._out = []
-        self.link.send(now, c, K_APP, payload, out)
+        self._link().send(now, c, K_APP, payload, out)
         return out
 
     def ping(self, now, c):
         """Probe c by communication: an empty frame whose handshake proves the link."""
         out = self._out = []
-        self.link.send(now, c, K_PING, b"", out)
+        self._link().send(now, c, K_PING, b"", out)
         return out
+
+    def _link(self):
+        link = self.link
+        if link is None:
+            # A module that only probes never pays for these (a million modules fit).
+            link = self.link = Link(self, self.p)
+        return link
 
     # -- probing ------------------------------------------------------------------------
     def _tick(self, now):
         pr = self.prober
         new = pr.check_topology(now)
-        st = self.link.st
-        busy = (
-            (1 if st[0] else 0) | (2 if st[1] else 0) | (4 if st[2] else 0) | (8 if st[3] else 0)
-        )
+        link = self.link
+        busy = 0
+        if link is not None:
+            st = link.st
+            busy = (1 if st[0] else 0) | (2 if st[1] else 0) | (4 if st[2] else 0)
+            busy |= 8 if st[3] else 0
         acts = pr.tick_actions(pr.generate_probe(now, busy), self.p.tick)
         if new == pr.topo:
             return acts
@@ -123,9 +132,10 @@ class Controller:
         old = self.prober.topo
         self.prober.topo = new
         gone = old & ~new
-        for c in range(4):
-            if gone >> c & 1:
-                self.link.reset(c, out)
+        if self.link is not None:
+            for c in range(4):
+                if gone >> c & 1:
+                    self.link.reset(c, out)
         out.append(topology_note(old, new))
 
     # -- callbacks of the link layer ---------------------------------------------------

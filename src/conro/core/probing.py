@@ -20,6 +20,8 @@ that loss alone explains it with probability below FALSE_ALARM.  A host may give
 (the loss the link was built for); the estimate only ever widens the limit beyond it.
 """
 
+from array import array
+
 from .actions import NOTE, PROBE, SLOT_PROBE, TIMER
 from .params import misses_needed, silence_limit
 
@@ -51,8 +53,10 @@ class Prober:
     def __init__(self, params):
         self.p = params
         self.topo = 0  # bit c set: connector c is active (CurrentLocalTopology)
-        self.last_ev = [NEVER, NEVER, NEVER, NEVER]
-        self.last_comm = [NEVER, NEVER, NEVER, NEVER]
+        # Local times of the latest evidence and communication per connector; float arrays
+        # hold no float objects, which halves the module's memory.
+        self.last_ev = array("d", (NEVER, NEVER, NEVER, NEVER))
+        self.last_comm = array("d", (NEVER, NEVER, NEVER, NEVER))
         self.prior = misses_needed(params.loss)
         self.misses = self.prior
         self.limit = silence_limit(params, self.misses)

@@ -1,8 +1,10 @@
 """The observer: the one place with the global view and the module names.
 
 It keeps a trace of what happened (boots, topology events, what controllers noted, and
-optionally every frame), as plain records that serialise to JSON lines byte for byte the
-same on every run with the same seed.  Controllers never read it.
+optionally every frame) as raw tuples (time, module number, what, detail), and turns them
+into named JSON records only on output, so that a million-module run stays small.  The
+JSON lines are byte for byte the same on every run with the same seed.  Controllers never
+read any of it.
 """
 
 import json
@@ -15,65 +17,82 @@ def mask_letters(mask):
     return "".join(NAMES[c] for c in range(4) if mask >> c & 1)
 
 
+_CONNECTOR_NOTES = ("absent", "retry", "bad_frame", "dock", "undock", "frame_lost")
+
+
 class Observer:
     def __init__(self, frames=False, joints=False):
         self.frames = frames
         self.joints = joints
-        self.records = []
+        self.records = []  # (t, module number or -1 for the world, what, detail)
         self.names = None
-        self.detections = []  # (t, module, old mask, new mask) of every topology change
 
     def bind(self, world):
-        self.names = world.names
-
-    def _add(self, t, who, ev, **fields):
-        rec = {"t": round(t, 9), "m": who, "ev": ev}
-        rec.update(fields)
-        self.records.append(rec)
+        self.names = world.names  # append-only, so module numbers stay valid
 
     # -- from the world ------------------------------------------------------------------
     def note(self, t, i, what, detail):
-        name = self.names[i]
-        if what == "topology":
-            old, new = detail
-            self.detections.append((t, name, old, new))
-            self._add(t, name, "topology", old=mask_letters(old), new=mask_letters(new))
-        elif what == "app":
-            c, payload = detail
-            self._add(t, name, "app", c=NAMES[c], data=bytes(payload).hex())
-        elif what in ("absent", "retry", "bad_frame", "dock", "undock"):
-            self._add(t, name, what, c=NAMES[detail])
-        elif what == "gave_up":
-            self._add(t, name, what, c=NAMES[detail[0]], kind=detail[1])
-        else:
-            self._add(t, name, what, detail=_plain(detail))
+        self.records.append((t, i, what, detail))
 
     def world(self, t, what, arg):
-        self._add(t, "", what, arg=_plain(arg))
+        self.records.append((t, -1, what, arg))
 
     def frame_sent(self, t, i, c, data):
         if self.frames:
-            self._add(t, self.names[i], "frame_sent", c=NAMES[c], n=len(data))
+            self.records.append((t, i, "frame_sent", (c, len(data))))
 
     def frame_lost(self, t, i, c):
         if self.frames:
-            self._add(t, self.names[i], "frame_lost", c=NAMES[c])
+            self.records.append((t, i, "frame_lost", c))
 
     def frame_arrived(self, t, i, c, data):
         if self.frames:
-            self._add(t, self.names[i], "frame_arrived", c=NAMES[c], n=len(data))
+            self.records.append((t, i, "frame_arrived", (c, len(data))))
 
     def joint(self, t, i, joint, step):
         if self.joints:
-            self._add(t, self.names[i], "joint", joint=joint, step=step)
+            self.records.append((t, i, "joint", (joint, step)))
+
+    # -- questions -----------------------------------------------------------------------
+    @property
+    def detections(self):
+        """(t, module, old mask, new mask) of every topology change a module reported."""
+        names = self.names
+        return [(t, names[i], d[0], d[1]) for t, i, w, d in self.records if w == "topology"]
 
     # -- output --------------------------------------------------------------------------
+    def dicts(self):
+        """The records as dicts {"t", "m", "ev", ...fields}, in the order they happened."""
+        names = self.names
+        for t, i, what, detail in self.records:
+            rec = {"t": round(t, 9), "m": names[i] if i >= 0 else "", "ev": what}
+            rec.update(_fields(what, detail))
+            yield rec
+
     def jsonl(self):
-        return "".join(json.dumps(r, sort_keys=True) + "\n" for r in self.records)
+        return "".join(json.dumps(r, sort_keys=True) + "\n" for r in self.dicts())
 
     def write(self, path):
         with open(path, "w", encoding="utf-8") as fh:
             fh.write(self.jsonl())
+
+
+def _fields(what, detail):
+    if what == "topology":
+        return {"old": mask_letters(detail[0]), "new": mask_letters(detail[1])}
+    if what == "app":
+        return {"c": NAMES[detail[0]], "data": bytes(detail[1]).hex()}
+    if what in _CONNECTOR_NOTES:
+        return {"c": NAMES[detail]}
+    if what == "gave_up":
+        return {"c": NAMES[detail[0]], "kind": detail[1]}
+    if what in ("frame_sent", "frame_arrived"):
+        return {"c": NAMES[detail[0]], "n": detail[1]}
+    if what == "joint":
+        return {"joint": detail[0], "step": detail[1]}
+    if detail is None:
+        return {}
+    return {"arg": _plain(detail)}
 
 
 def _plain(x):

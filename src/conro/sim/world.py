@@ -57,7 +57,8 @@ class World:
         self.frames_sent = 0
         self.frames_lost = 0
         self.pulses_lost = 0
-        self.events = 0
+        self.events = 0  # heap events processed
+        self.pulses = 0  # probing pulses delivered (synchronously, not through the heap)
         # Modules boot at random moments within one pulse spacing, as after power-up.
         self.boot_spread = params.tick if boot_spread is None else boot_spread
         for name in modules:
@@ -229,6 +230,7 @@ class World:
                 if loss and self.rng.random() < loss:
                     self.pulses_lost += 1
                     continue
+                self.pulses += 1
                 acts = self.ctl[j].on_probe(t * self.rate[j], q & 3)
                 if acts:
                     self._do(j, t, acts)
@@ -248,6 +250,7 @@ class World:
         rnd = self.rng.random
         PROBE, TIMER = A.PROBE, A.TIMER
         n = 0
+        npulse = 0
         while heap and heap[0][0] <= until:
             t, _, kind, i, a, b = pop(heap)
             eng.now = t
@@ -270,6 +273,7 @@ class World:
                                 self.pulses_lost += 1
                                 continue
                             j = q >> 2
+                            npulse += 1
                             more = ctl[j].on_probe(t * rate[j], q & 3)
                             if more:
                                 do(j, t, more)
@@ -295,4 +299,5 @@ class World:
         if eng.now < until:
             eng.now = until
         self.events += n
+        self.pulses += npulse
         return n
