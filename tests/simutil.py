@@ -9,9 +9,7 @@ P = LinkParams().probe_period
 def views_match(world):
     """Names of live modules whose believed topology differs from the true links."""
     return [
-        n
-        for n in world.live_modules()
-        if world.controller(n).topology != world.true_topology(n)
+        n for n in world.live_modules() if world.controller(n).topology != world.true_topology(n)
     ]
 
 

@@ -19,7 +19,9 @@ def records(world, ev, who=None):
 
 
 def quiet_pair(seed=3, **kw):
-    world = make_world("snake:2", params=LinkParams(**kw), seed=seed, observer=Observer(frames=True))
+    world = make_world(
+        "snake:2", params=LinkParams(**kw), seed=seed, observer=Observer(frames=True)
+    )
     world.run(1.0)
     return world
 

@@ -5,6 +5,7 @@ probing periods, and afterwards every module's view equals the true links.
 """
 
 import pytest
+
 from simutil import P, change_and_watch, views_match
 
 CASES = [

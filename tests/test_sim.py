@@ -2,13 +2,14 @@
 
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-from simutil import P, views_match
 
 from conro.core.params import LinkParams
 from conro.core.ports import F
 from conro.model.random_shapes import random_configuration
 from conro.sim.build import make_world, schedule
 from conro.sim.observer import Observer
+
+from simutil import P, views_match
 
 
 def scripted_run(seed):

@@ -27,7 +27,9 @@ def run_probing_demo(outdir, seed=7):
             f"{mask_letters(new) or '-':<4} ({(t - since) / params.probe_period:.2f} periods "
             f"after the change)"
         )
-    wrong = [n for n in world.live_modules() if world.controller(n).topology != world.true_topology(n)]
+    wrong = [
+        n for n in world.live_modules() if world.controller(n).topology != world.true_topology(n)
+    ]
     print(f"  every module's view equals the true links: {'yes' if not wrong else wrong}")
     print(f"  events: {world.events}, probing pulses delivered: {world.pulses}")
     world.obs.write(outdir / "probing-trace.jsonl")

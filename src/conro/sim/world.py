@@ -70,7 +70,7 @@ class World:
     def _new_module(self, name, t):
         old = self.index.get(name)
         if old is not None and self.present[old]:
-            raise ValueError("module %s already exists" % name)
+            raise ValueError(f"module {name} already exists")
         i = len(self.names)
         self.names.append(name)
         self.index[name] = i
@@ -87,13 +87,13 @@ class World:
     def _port(self, name, c):
         i = self.index.get(name)
         if i is None or not self.present[i]:
-            raise ValueError("module %s does not exist" % name)
+            raise ValueError(f"module {name} does not exist")
         return i * 4 + c
 
     def _attach(self, a, ca, b, cb):
         pa, pb = self._port(a, ca), self._port(b, cb)
         if self.peer[pa] >= 0 or self.peer[pb] >= 0:
-            raise ValueError("connector already linked: %s-%s" % (a, b))
+            raise ValueError(f"connector already linked: {a}-{b}")
         self.peer[pa] = pb
         self.peer[pb] = pa
         # A line that is already High is seen by the new neighbour at once.
@@ -149,7 +149,7 @@ class World:
             a, ca, b, cb = arg
             pa = self._port(a, ca)
             if self.peer[pa] != self._port(b, cb):
-                raise ValueError("no link %s-%s to detach" % (a, b))
+                raise ValueError(f"no link {a}-{b} to detach")
             self._detach_port(pa)
         elif what == "add":
             name, links = arg
@@ -176,7 +176,7 @@ class World:
             i = self.index[name]
             self._do(i, t, self.ctl[i].send(self.local_time(i, t), c, payload))
         else:
-            raise ValueError("unknown world event %r" % (what,))
+            raise ValueError(f"unknown world event {what!r}")
         obs.world(t, what, arg)
 
     # -- carrying out actions -------------------------------------------------------------
