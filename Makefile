@@ -3,6 +3,9 @@ PY      ?= python3
 VENV    := .venv
 BIN     := $(VENV)/bin
 STAMP   := $(VENV)/.installed
+# MicroPython 1.27 (WebAssembly) for the test that runs the controller core on it.
+MPY_PKG := @micropython/micropython-webassembly-pyscript@1.27.0
+MPY     := .mpy/node_modules/@micropython/micropython-webassembly-pyscript/micropython.mjs
 
 .PHONY: demo test lint bench clean
 
@@ -12,10 +15,13 @@ $(STAMP): pyproject.toml
 	$(BIN)/pip install --quiet -e '.[dev]'
 	touch $(STAMP)
 
+$(MPY):
+	npm install --silent --no-audit --no-fund --prefix .mpy $(MPY_PKG)
+
 demo: $(STAMP)
 	$(BIN)/conro demo
 
-test: $(STAMP)
+test: $(STAMP) $(MPY)
 	$(BIN)/python -m pytest
 
 lint: $(STAMP)
@@ -26,4 +32,4 @@ bench: $(STAMP)
 	$(BIN)/python bench/probing.py
 
 clean:
-	rm -rf $(VENV) conro-demo .pytest_cache
+	rm -rf $(VENV) .mpy conro-demo .pytest_cache

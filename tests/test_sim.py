@@ -47,6 +47,22 @@ def test_loss_is_not_mistaken_for_a_change_and_a_cut_is_still_seen():
     assert {d[1] for d in late} == {"m4", "m5"}
 
 
+def test_a_sudden_rise_in_loss_is_learnt_without_declaring_any_link_gone():
+    world = make_world("snake:6", seed=5)
+    world.run(5.0)
+    quiet = len(world.obs.detections)
+    world.schedule(5.0, "loss", 0.3)
+    world.run(125.0)
+    assert len(world.obs.detections) == quiet
+    suspicions = [r for r in world.obs.dicts() if r["ev"] == "suspect"]
+    assert suspicions, "loss should have made some connector suspect"
+    # The silence limit widened: later suspicions are far rarer than early ones.
+    early = sum(1 for r in suspicions if r["t"] < 25.0)
+    late = sum(1 for r in suspicions if r["t"] >= 105.0)
+    assert late < early
+    assert all(world.controller(n).prober.misses > 1 for n in world.live_modules())
+
+
 @st.composite
 def robots_and_changes(draw):
     n = draw(st.integers(2, 40))

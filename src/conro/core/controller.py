@@ -19,6 +19,8 @@ Every method returns a sequence of actions (possibly a shared empty tuple; never
 from .actions import JOINT, NOTE
 from .joints import PITCH, STEP_STRAIGHT, clamp_step
 from .link import Link
+from .messages import K_ECHO, K_EXPLORE, K_START, decode_echo, decode_explore, decode_start
+from .negotiation import Negotiation
 from .probing import Prober, topology_note
 from .rng import Rng
 from .wire import K_APP, K_PING
@@ -37,7 +39,7 @@ class Controller:
         "sent",
         "received",
         "bad_frames",
-        "task",
+        "neg",
         "_out",
         "on_probe",
     )
@@ -56,7 +58,7 @@ class Controller:
         self.sent = 0
         self.received = 0
         self.bad_frames = 0
-        self.task = None
+        self.neg = None  # DISTINCT state, made when the module first hears of a task
         self._out = None
 
     # -- what the module knows of itself -------------------------------------------------
@@ -90,8 +92,10 @@ class Controller:
         return out
 
     def on_task(self, now, task):
-        self.task = task
-        return [(NOTE, "task", task)]
+        """task: (task code, priority), see tasks.py."""
+        out = self._out = [(NOTE, "task", task)]
+        self._neg().give(now, task[0], task[1], out)
+        return out
 
     def send(self, now, c, payload):
         out = self._out = []
@@ -104,6 +108,21 @@ class Controller:
         self._link().send(now, c, K_PING, b"", out)
         return out
 
+    @property
+    def task(self):
+        """(task code, priority) this module holds, or None."""
+        neg = self.neg
+        return None if neg is None or not neg.task else (neg.task, neg.key[0])
+
+    def _neg(self):
+        neg = self.neg
+        if neg is None:
+            neg = self.neg = Negotiation(self)
+        return neg
+
+    def send_message(self, c, kind, payload, out):
+        self._link().send(None, c, kind, payload, out)
+
     def _link(self):
         link = self.link
         if link is None:
@@ -114,7 +133,7 @@ class Controller:
     # -- probing ------------------------------------------------------------------------
     def _tick(self, now):
         pr = self.prober
-        new = pr.check_topology(now)
+        seen = pr.check_topology(now)
         link = self.link
         busy = 0
         if link is not None:
@@ -122,10 +141,21 @@ class Controller:
             busy = (1 if st[0] else 0) | (2 if st[1] else 0) | (4 if st[2] else 0)
             busy |= 8 if st[3] else 0
         acts = pr.tick_actions(pr.generate_probe(now, busy), self.p.tick)
-        if new == pr.topo:
+        topo = pr.topo
+        if seen == topo:
             return acts
         out = self._out = list(acts)
-        self._topology_changed(now, new, out)
+        # Silent connectors stay active until a handshake settles it (link_absent).
+        silent = topo & ~seen & ~pr.suspect
+        if silent:
+            pr.suspect |= silent
+            for c in range(4):
+                if silent >> c & 1:
+                    out.append((NOTE, "suspect", c))
+                    self._link().send(now, c, K_PING, b"", out)
+        new = topo | seen
+        if new != topo:
+            self._topology_changed(now, new, out)
         return out
 
     def _topology_changed(self, now, new, out):
@@ -137,20 +167,49 @@ class Controller:
                 if gone >> c & 1:
                     self.link.reset(c, out)
         out.append(topology_note(old, new))
+        if self.neg is not None:
+            self.neg.topology_changed(now, out)
 
     # -- callbacks of the link layer ---------------------------------------------------
     def link_evidence(self, now, c):
-        self.prober.evidence(now, c)
+        pr = self.prober
+        if pr.suspect >> c & 1:
+            pr.confirmed(now, c)
+        pr.evidence(now, c)
 
     def link_delivered(self, now, c, kind):
         self.prober.comm(now, c)
         self.sent += 1
 
     def link_received(self, now, c, kind, payload):
-        self.prober.comm(now, c)
+        pr = self.prober
+        if pr.suspect >> c & 1:
+            pr.confirmed(now, c)
+        pr.comm(now, c)
         self.received += 1
-        if kind == K_APP:
-            self._out.append((NOTE, "app", (c, payload)))
+        out = self._out
+        if kind == K_EXPLORE:
+            m = decode_explore(payload)
+            if m is not None:
+                self._neg().on_explore(now, c, m[0], m[1], out)
+                return
+        elif kind == K_ECHO:
+            m = decode_echo(payload)
+            if m is not None:
+                self._neg().on_echo(now, c, m[0], m[1], m[2], m[3], out)
+                return
+        elif kind == K_START:
+            m = decode_start(payload)
+            if m is not None:
+                self._neg().on_start(now, c, m[0], m[1], m[2], m[3], m[4], m[5], out)
+                return
+        elif kind == K_APP:
+            out.append((NOTE, "app", (c, payload)))
+            return
+        elif kind == K_PING:
+            return
+        self.bad_frames += 1  # a kind we do not know, or a payload of the wrong size
+        out.append((NOTE, "bad_frame", c))
 
     def link_absent(self, now, c):
         self.prober.absent(c)

@@ -33,7 +33,7 @@ BACKOFF = 5  # sender: a try failed; waits a random time before the next
 
 STATE_NAMES = ("idle", "req", "prep", "ackw", "ans", "backoff")
 
-MAX_TRIES = 6
+MAX_TRIES = 16  # 0.3 loss loses a message this often: 4e-9
 
 
 class Link:

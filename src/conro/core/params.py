@@ -11,9 +11,10 @@ import math
 # docs/probing.md for the detection bound this buys (at most 1.8 periods without loss).
 PULSE_FRACTION = 0.8
 
-# A link is declared gone only when this many pulses in a row would have to be lost for
-# loss alone to explain the silence (per connector and check).
-FALSE_ALARM = 1e-9
+# Silence only makes a connector suspect; a handshake then settles it (nobody answers
+# within T1: gone).  The silence limit is widened until loss alone makes a connector
+# suspect at most this often per check, so that the confirming handshakes stay rare.
+SUSPICION = 0.01
 
 MAX_MISSES = 40
 
@@ -44,12 +45,12 @@ class LinkParams:
 
 
 def misses_needed(loss):
-    """Consecutive lost pulses that loss alone explains with probability < FALSE_ALARM."""
+    """Consecutive lost pulses that loss alone produces with probability < SUSPICION."""
     if loss <= 0.0:
         return 1
     if loss >= 0.9:
         return MAX_MISSES
-    m = int(math.ceil(math.log(FALSE_ALARM) / math.log(loss)))
+    m = int(math.ceil(math.log(SUSPICION) / math.log(loss)))
     if m < 1:
         return 1
     if m > MAX_MISSES:
@@ -58,7 +59,7 @@ def misses_needed(loss):
 
 
 def silence_limit(params, misses):
-    """Local seconds without evidence after which a connector is declared inactive.
+    """Local seconds without evidence after which a connector becomes suspect.
 
     With no loss it is one monitoring period (a neighbour pulses every 0.8 of one); each
     further pulse that loss may swallow adds one pulse spacing.

@@ -2,22 +2,25 @@
 
 Every tick (PULSE_FRACTION of a monitoring period, in local time) the module
 
-* CheckTopology: rebuilds its local topology.  A connector is active when it showed
-  evidence of a neighbour (a probing pulse, or communication: a handshake answered, a
-  frame received or acknowledged) within the silence limit; with no loss that limit is one
-  monitoring period.  It reports whether the set of active connectors changed.
+* CheckTopology: rebuilds its local topology.  A connector is active once it showed
+  evidence of a neighbour: a probing pulse, or communication (a handshake answered, a
+  frame received or acknowledged).  An active connector that stays silent for the silence
+  limit (one monitoring period without loss) becomes *suspect*: the module probes it by
+  communication, with a PING handshake.  If nobody answers within T1, the connector is
+  inactive; an answer proves the neighbour is there and the silence was loss.
 * GenerateProbe: sends a pulse on every inactive connector, and on every active one that
   has not communicated recently enough for the neighbour to count that as evidence.
 
 Pulses leave every 0.8 period, so a live neighbour is never silent for a whole period (clock
-drift is far below the 20 % margin); a cut is seen after at most one period of silence plus
-one tick: 1.8 periods.  A handshake that nobody answers (T1) marks the connector inactive
-at once.
+drift is far below the 20 % margin); a cut is seen after at most one period of silence, one
+tick and T1: 1.9 periods with the defaults.
 
-Under loss, silence can be bad luck.  The module counts the pulses it missed from each live
-neighbour (the gap between two pulses, in pulse spacings) and widens the silence limit so
-that loss alone explains it with probability below FALSE_ALARM.  A host may give a prior
-(the loss the link was built for); the estimate only ever widens the limit beyond it.
+Under loss, the handshake lines are sound (only frames and pulses are lost), so a link is
+declared gone only when a handshake fails, never on silence alone.  Each suspicion that an
+answer refutes is an observed loss: the module counts the pulses it missed and widens its
+silence limit until loss alone makes a connector suspect in under SUSPICION of its checks,
+which keeps the confirming handshakes rare.  A host may give a prior (the loss the link was
+built for); the estimate only ever widens the limit beyond it.
 """
 
 from array import array
@@ -45,6 +48,7 @@ class Prober:
         "got",
         "fresh",
         "any_comm",
+        "suspect",
         "tick_key",
         "_cache_mask",
         "_cache",
@@ -66,6 +70,7 @@ class Prober:
         # (our next tick) still falls inside its silence limit.  5 % of a period margin.
         self.fresh = params.probe_period - params.tick - 0.05 * params.probe_period
         self.any_comm = NEVER  # latest of last_comm: lets the tick skip the loop below
+        self.suspect = 0  # connectors silent too long, with a PING handshake under way
         self.tick_key = SLOT_PROBE  # token 0: the tick is never replaced
         self._cache_mask = -1
         self._cache = None
@@ -76,6 +81,8 @@ class Prober:
         last = self.last_ev[c]
         self.last_ev[c] = now
         if self.topo >> c & 1:
+            # The gap since the last evidence, in pulse spacings, counts the pulses loss took
+            # (a cut never counts: it ends in a failed handshake and resets last_ev).
             gap = now - last
             tick = self.p.tick
             if gap > 1.5 * tick:
@@ -87,6 +94,13 @@ class Prober:
                 self.lost >>= 1
         return ()
 
+    def confirmed(self, now, c):
+        """The suspect connector c answered a handshake: its silence was loss."""
+        self.suspect &= ~(1 << c)
+        missed = int((now - self.last_ev[c]) / self.p.tick)
+        self.lost += missed if missed > 1 else 1
+        self._reestimate()
+
     def evidence(self, now, c):
         self.last_ev[c] = now
 
@@ -96,7 +110,8 @@ class Prober:
         self.any_comm = now
 
     def absent(self, c):
-        """Nobody answered a handshake on c: inactive without waiting for silence."""
+        """Nobody answered a handshake on c: it is inactive."""
+        self.suspect &= ~(1 << c)
         self.last_ev[c] = NEVER
         self.last_comm[c] = NEVER
 
@@ -111,7 +126,7 @@ class Prober:
 
     # -- the periodic procedures ---------------------------------------------------------
     def check_topology(self, now):
-        """CheckTopology: the new mask of active connectors."""
+        """CheckTopology: the mask of connectors with evidence inside the silence limit."""
         limit = self.limit
         ev = self.last_ev
         topo = 0

@@ -17,7 +17,7 @@ def mask_letters(mask):
     return "".join(NAMES[c] for c in range(4) if mask >> c & 1)
 
 
-_CONNECTOR_NOTES = ("absent", "retry", "bad_frame", "dock", "undock", "frame_lost")
+_CONNECTOR_NOTES = ("absent", "suspect", "retry", "bad_frame", "dock", "undock", "frame_lost")
 
 
 class Observer:
