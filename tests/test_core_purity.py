@@ -5,7 +5,7 @@ from pathlib import Path
 
 CORE = Path(__file__).resolve().parent.parent / "src" / "conro" / "core"
 # The only modules outside the core that it may import: both exist on MicroPython.
-ALLOWED = {"array", "math"}
+ALLOWED = {"array", "math", "struct"}
 FORBIDDEN_CALLS = {"open", "print", "input", "eval", "exec"}
 
 

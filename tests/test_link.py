@@ -46,8 +46,8 @@ def test_frame_to_a_present_neighbour_arrives_after_its_byte_time():
     n = len(payload) + 2  # header and CRC
     assert sent["n"] == arrived["n"] == n
     assert abs(arrived["t"] - sent["t"] - n * 10 / PARAMS.baud) < 1e-9
-    # Before the data: request and answer edges (one bit time each) and T3.
-    assert abs(sent["t"] - 1.0 - (2 * PARAMS.bit + PARAMS.t3)) < 1e-6
+    # Before the data: request and answer edges, then the preparation time T3.
+    assert abs(sent["t"] - 1.0 - PARAMS.t3) < 1e-6
     (app,) = records(world, "app", "m2")
     assert app["data"] == payload.hex()
     assert world.controller("m1").sent == 1

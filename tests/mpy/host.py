@@ -54,7 +54,7 @@ class Host:
                 self.messages += 1
                 q = self.peer.get(i * 4 + a)
                 if q is not None:
-                    self.at(t + P.frame_time(len(b)), 3, q >> 2, q & 3, b)
+                    self.at(t + P.t3 + P.frame_time(len(b)), 3, q >> 2, q & 3, b)
             elif op == A.NOTE and a == "agreed":
                 self.notes.append((int(t * 1000000), self.names[i]))
 

@@ -1,7 +1,8 @@
 """What a controller asks its host to do.  Every action is a tuple (OP, a, b).
 
     (LINE, c, level)      set the outgoing handshake line of connector c to 0 or 1
-    (SEND, c, frame)      put the bytes `frame` on the outgoing line of c (8N1 serial)
+    (SEND, c, frame)      put the bytes `frame` on the outgoing line of c (8N1 serial),
+                          starting the link's preparation time T3 from now
     (PROBE, mask, None)   emit one narrow probing pulse on every connector whose bit is set
     (TIMER, key, delay)   call on_timer(key) after `delay` local seconds
     (JOINT, joint, step)  move joint PITCH or YAW to step 0..254

@@ -78,17 +78,17 @@ class Controller:
         if slot >= 4:
             return EMPTY  # no other timers yet
         out = self._out = []
-        self._link().on_timer(now, slot, key >> 3, out)
+        (self.link or self._link()).on_timer(now, slot, key >> 3, out)
         return out
 
     def on_line(self, now, c, level):
         out = self._out = []
-        self._link().on_line(now, c, level, out)
+        (self.link or self._link()).on_line(now, c, level, out)
         return out
 
     def on_frame(self, now, c, data):
         out = self._out = []
-        self._link().on_frame(now, c, data, out)
+        (self.link or self._link()).on_frame(now, c, data, out)
         return out
 
     def on_task(self, now, task):
@@ -120,8 +120,8 @@ class Controller:
             neg = self.neg = Negotiation(self)
         return neg
 
-    def send_message(self, c, kind, payload, out):
-        self._link().send(None, c, kind, payload, out)
+    def send_message(self, now, c, kind, payload, out):
+        (self.link or self._link()).send(now, c, kind, payload, out)
 
     def _link(self):
         link = self.link
@@ -175,7 +175,7 @@ class Controller:
         pr = self.prober
         if pr.suspect >> c & 1:
             pr.confirmed(now, c)
-        pr.evidence(now, c)
+        pr.last_ev[c] = now
 
     def link_delivered(self, now, c, kind):
         self.prober.comm(now, c)

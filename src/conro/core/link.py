@@ -4,9 +4,14 @@ CONRO's IR link (the paper's Figure 2), with an acknowledgement so that loss is 
 
     sender                                   receiver
     IDLE --raise line (A)--> REQ  ........>  IDLE --sees High, raises line (B)--> ANS
-    REQ  --sees High (B), drops line (C)--> PREP
-    PREP --after T3: data (D)-------------> ACKW ...frame...> ANS --good frame: drop line--> IDLE
+    REQ  --sees High (B): drops line (C), data after T3 (D)--> ACKW
+                                    ...frame...> ANS --good frame: drop line--> IDLE
     ACKW --sees the receiver's line fall: delivered--> IDLE
+
+The preparation time T3 is carried out by the host's serial port: a SEND action means
+"the line is down; start the data T3 from now" (the same timed-action pattern as a joint
+move), which spares a timer per message.  The sender's T1 timer then doubles as its
+acknowledgement deadline whenever the frame ends well inside T1.
 
     T1: REQ with no answer  -> the neighbour is absent; the connector is inactive.
     T2: ANS with no data    -> give up receiving (the sender will notice the missing ack).
@@ -17,21 +22,23 @@ A one-bit sequence number in every frame lets the receiver drop a copy it alread
 delivered (when two modules request at the same instant each takes the other's High for an
 answer; both frames arrive, neither is acknowledged, both are sent again).
 
-State lives in small per-connector lists instead of one object per connector: a module
-that only probes carries four ints, and a million modules fit in memory.
+State lives in small per-connector byte arrays instead of one object per connector, and
+the whole object is made on a module's first communication: a module that only probes
+carries none of it, and a million modules fit in memory.
 """
+
+from array import array
 
 from .actions import LINE, SEND, SLOTS, TIMER
 from .wire import MAX_FRAME, decode_frame, encode_frame
 
 IDLE = 0
 REQ = 1  # sender: line raised, waiting for the receiver's High (T1)
-PREP = 2  # sender: answer seen, line dropped, preparation time T3
-ACKW = 3  # sender: frame on the wire, waiting for the receiver's line to fall
+ACKW = 3  # sender: line dropped, frame going out after T3, waiting for the line to fall
 ANS = 4  # receiver: answered High, waiting for the frame (T2)
 BACKOFF = 5  # sender: a try failed; waits a random time before the next
 
-STATE_NAMES = ("idle", "req", "prep", "ackw", "ans", "backoff")
+STATE_NAMES = ("idle", "req", "", "ackw", "ans", "backoff")
 
 MAX_TRIES = 16  # 0.3 loss loses a message this often: 4e-9
 
@@ -49,18 +56,35 @@ class Link:
     up.link_bad_frame(now, c)         a frame on c did not decode
     """
 
-    __slots__ = ("up", "p", "st", "level", "token", "queue", "txseq", "rxseq", "tries")
+    __slots__ = (
+        "up",
+        "p",
+        "st",
+        "level",
+        "token",
+        "queue",
+        "txseq",
+        "rxseq",
+        "tries",
+        "bytes_sent",
+        "due",
+        "ends",
+    )
 
     def __init__(self, up, params):
         self.up = up
         self.p = params
-        self.st = [IDLE, IDLE, IDLE, IDLE]
-        self.level = [0, 0, 0, 0]  # incoming line level seen on each connector
-        self.token = [0, 0, 0, 0]
-        self.queue = None  # per-connector lists of (kind, payload), made on first send
-        self.txseq = [2, 2, 2, 2]  # bit 0: sequence bit; bit 1: next frame is fresh
-        self.rxseq = [-1, -1, -1, -1]  # seq | fresh << 1 of the last frame delivered up
-        self.tries = [0, 0, 0, 0]
+        # Byte arrays, not lists: a module's link layer costs a few hundred bytes.
+        self.st = bytearray(4)  # IDLE
+        self.level = bytearray(4)  # incoming line level seen on each connector
+        self.token = array("H", (0, 0, 0, 0))  # wraps at 65536: timers live < 1 s
+        self.queue = None  # per connector: None or a list of (kind, payload)
+        self.txseq = bytearray(b"\x02\x02\x02\x02")  # bit 0: sequence; bit 1: fresh
+        self.rxseq = bytearray(b"\xff\xff\xff\xff")  # seq | fresh << 1 last delivered
+        self.tries = bytearray(4)
+        self.due = array("d", (0.0, 0.0, 0.0, 0.0))  # local time the latest timer fires
+        self.ends = array("d", (0.0, 0.0, 0.0, 0.0))  # local time our frame's last byte leaves
+        self.bytes_sent = 0  # every frame put on the wire, repeats included
 
     # -- helpers -----------------------------------------------------------------------
     def busy(self, c):
@@ -68,48 +92,63 @@ class Link:
 
     def pending(self, c):
         q = self.queue
-        return 0 if q is None else len(q[c])
+        return 0 if q is None or q[c] is None else len(q[c])
 
-    def _timer(self, out, c, delay):
-        t = self.token[c] + 1
+    def _pop(self, c):
+        """Drop the frame at the head of c's queue (it is done); returns its kind."""
+        queue = self.queue
+        q = queue[c]
+        kind = q.pop(0)[0]
+        if not q:
+            queue[c] = None
+            if queue[0] is None and queue[1] is None and queue[2] is None and queue[3] is None:
+                self.queue = None  # the common case after a burst: nothing left anywhere
+        return kind
+
+    def _timer(self, now, out, c, delay):
+        t = (self.token[c] + 1) & 0xFFFF
         self.token[c] = t
+        self.due[c] = now + delay
         out.append((TIMER, t * SLOTS + c, delay))
 
-    def _request(self, out, c):
+    def _request(self, now, out, c):
         # Start a send, unless the neighbour is already asking to send to us: answer it
         # first; our own frame waits in the queue.
         if self.level[c]:
-            self._answer(out, c)
+            self._answer(now, out, c)
             return
         self.st[c] = REQ
         out.append((LINE, c, 1))
-        self._timer(out, c, self.p.t1)
+        self._timer(now, out, c, self.p.t1)
 
-    def _answer(self, out, c):
+    def _answer(self, now, out, c):
         self.st[c] = ANS
         out.append((LINE, c, 1))
         # T2 runs to the first byte; the frame reaches us at its last byte.
-        self._timer(out, c, self.p.t2 + self.p.frame_time(MAX_FRAME))
+        self._timer(now, out, c, self.p.t2 + self.p.frame_time(MAX_FRAME))
 
-    def _idle(self, out, c):
+    def _idle(self, now, out, c):
         self.st[c] = IDLE
         if self.level[c]:
-            self._answer(out, c)  # an edge we could not take while busy
-        elif self.queue is not None and self.queue[c]:
-            self._request(out, c)
+            self._answer(now, out, c)  # an edge we could not take while busy
+        elif self.queue is not None and self.queue[c]:  # None or empty: nothing to send
+            self._request(now, out, c)
 
     # -- from above --------------------------------------------------------------------
     def send(self, now, c, kind, payload, out):
         q = self.queue
         if q is None:
-            q = self.queue = [[], [], [], []]
-        q[c].append((kind, payload))
+            q = self.queue = [None, None, None, None]
+        if q[c] is None:
+            q[c] = [(kind, payload)]
+        else:
+            q[c].append((kind, payload))
         if self.st[c] == IDLE:
-            self._request(out, c)
+            self._request(now, out, c)
 
     def drop_queue(self, c):
         if self.queue is not None:
-            self.queue[c] = []
+            self.queue[c] = None
         self.tries[c] = 0
 
     # -- from the host -----------------------------------------------------------------
@@ -119,20 +158,39 @@ class Link:
         if level:
             if st == REQ:  # (B) the receiver answered
                 self.up.link_evidence(now, c)
-                self.st[c] = PREP
-                out.append((LINE, c, 0))  # (C)
-                self._timer(out, c, self.p.t3)
+                self._transmit(now, c, out)
             elif st == IDLE or st == BACKOFF:  # the neighbour wants to send to us
                 self.up.link_evidence(now, c)
-                self._answer(out, c)
-        elif st == ACKW:  # the receiver dropped its line: it has the frame
+                self._answer(now, out, c)
+        elif st == ACKW and now >= self.ends[c] - 0.5 * self.p.t3:
+            # The receiver dropped its line: it has the frame.  A fall long before our
+            # last byte is no acknowledgement: it is the other module's point C, both
+            # having requested at once.  (Half of T3 absorbs the clocks' drift.)
             self.up.link_evidence(now, c)
             self.tries[c] = 0
             self.txseq[c] = (self.txseq[c] & 1) ^ 1
-            kind = self.queue[c].pop(0)[0]
-            self.token[c] += 1  # forget the ack timer
+            kind = self._pop(c)
+            self.token[c] = (self.token[c] + 1) & 0xFFFF  # forget the ack timer
             self.up.link_delivered(now, c, kind)
-            self._idle(out, c)
+            self._idle(now, out, c)
+
+    def _transmit(self, now, c, out):
+        """(C) drop the line, (D) the frame leaves T3 later; then wait for the ack."""
+        kind, payload = self.queue[c][0]
+        tx = self.txseq[c]
+        frame = encode_frame(kind, tx & 1, payload, tx >> 1)
+        self.st[c] = ACKW
+        self.bytes_sent += len(frame)
+        out.append((LINE, c, 0))
+        out.append((SEND, c, frame))
+        p = self.p
+        end = now + p.t3 + p.frame_time(len(frame))
+        self.ends[c] = end
+        # The receiver's line falls one poll after the last byte; allow a few.
+        deadline = end + 4 * p.bit
+        if deadline > self.due[c]:
+            self._timer(now, out, c, deadline - now)
+        # else the T1 timer, still armed, fires later and serves as the ack deadline.
 
     def on_frame(self, now, c, data, out):
         got = decode_frame(data)
@@ -143,8 +201,8 @@ class Link:
         self.up.link_evidence(now, c)
         if self.st[c] == ANS:
             out.append((LINE, c, 0))  # acknowledge
-            self.token[c] += 1
-            self._idle(out, c)
+            self.token[c] = (self.token[c] + 1) & 0xFFFF
+            self._idle(now, out, c)
         # else: both sides requested at once and this frame crossed ours; no ack is
         # possible, the sender will try again and we drop the copy below.
         tag = seq | (fresh << 1)
@@ -161,21 +219,13 @@ class Link:
             self.st[c] = IDLE
             self.drop_queue(c)
             self.up.link_absent(now, c)
-        elif st == PREP:  # (D) T3 is over: data
-            kind, payload = self.queue[c][0]
-            tx = self.txseq[c]
-            frame = encode_frame(kind, tx & 1, payload, tx >> 1)
-            self.st[c] = ACKW
-            out.append((SEND, c, frame))
-            # The receiver's line falls one poll after the last byte; allow a few.
-            self._timer(out, c, self.p.frame_time(len(frame)) + self.p.t3 + 4 * self.p.bit)
         elif st == ACKW:  # no acknowledgement: the frame was lost
             n = self.tries[c] + 1
             if n >= MAX_TRIES:
-                kind = self.queue[c].pop(0)[0]
+                kind = self._pop(c)
                 self.tries[c] = 0
                 self.up.link_gave_up(now, c, kind)
-                self._idle(out, c)
+                self._idle(now, out, c)
                 return
             self.tries[c] = n
             self.up.link_retry(now, c)
@@ -184,21 +234,23 @@ class Link:
             # that collided do not collide again.
             p = self.p
             wait = p.t2 + p.frame_time(MAX_FRAME) + p.t1 * self.up.rng.uniform()
-            self._timer(out, c, wait)
+            self._timer(now, out, c, wait)
         elif st == ANS:  # T2: the data never came
             out.append((LINE, c, 0))
-            self._idle(out, c)
+            # If the neighbour's line is still High it may be answering us in turn: wait a
+            # random moment before answering it again, or the two could answer forever.
+            self.st[c] = BACKOFF
+            self._timer(now, out, c, self.p.t3 + self.p.t1 * self.up.rng.uniform())
         elif st == BACKOFF:
-            self.st[c] = IDLE
-            self._request(out, c)
+            self._idle(now, out, c)
 
     def reset(self, c, out):
         """Forget everything on c (the connector was found inactive)."""
         if self.st[c] != IDLE:
             out.append((LINE, c, 0))
         self.st[c] = IDLE
-        self.token[c] += 1
+        self.token[c] = (self.token[c] + 1) & 0xFFFF
         self.level[c] = 0
         self.drop_queue(c)
         self.txseq[c] = 2
-        self.rxseq[c] = -1
+        self.rxseq[c] = 255

@@ -121,7 +121,7 @@ class Negotiation:
             send = self.ctl.send_message
             for c in range(4):
                 if mine >> c & 1:
-                    send(c, K_EXPLORE, payload, out)
+                    send(now, c, K_EXPLORE, payload, out)
         self._check(now, out)
 
     # -- messages ----------------------------------------------------------------------
@@ -142,7 +142,7 @@ class Negotiation:
             self.sent |= bit
             if key < mine and self.state == ACTIVE:
                 self.waiting |= bit
-            self.ctl.send_message(c, K_EXPLORE, encode_explore(self.task, mine), out)
+            self.ctl.send_message(now, c, K_EXPLORE, encode_explore(self.task, mine), out)
 
     def on_echo(self, now, c, key, count, ends, height, out):
         if key != self.key:
@@ -160,7 +160,7 @@ class Negotiation:
             # A module that joined after we reported: it hears the end from us.
             self.children |= bit
             if self.state == DONE:
-                self._send_start(c, out)
+                self._send_start(now, c, out)
 
     def on_start(self, now, c, task, key, total, edges, height, depth, out):
         if key != self.key or c != self.parent or self.state == DONE:
@@ -178,7 +178,7 @@ class Negotiation:
         if self.parent >= 0:
             self.state = ECHOED
             msg = encode_echo(self.key, self.count, self.ends, self.height)
-            self.ctl.send_message(self.parent, K_ECHO, msg, out)
+            self.ctl.send_message(now, self.parent, K_ECHO, msg, out)
             return
         # No parent and every answer in: this tree spans the component.
         self.root = True
@@ -194,14 +194,14 @@ class Negotiation:
         ch = self.children
         for c in range(4):
             if ch >> c & 1:
-                self._send_start(c, out)
+                self._send_start(now, c, out)
         out.append((NOTE, "agreed", (self.task, self.key[0], self.total, self.depth)))
 
-    def _send_start(self, c, out):
+    def _send_start(self, now, c, out):
         msg = encode_start(
             self.task, self.key, self.total, self.edges, self.tree_height, self.depth + 1
         )
-        self.ctl.send_message(c, K_START, msg, out)
+        self.ctl.send_message(now, c, K_START, msg, out)
 
     # -- FEATURE -------------------------------------------------------------------------
     def topology_changed(self, now, out):

@@ -60,7 +60,7 @@ class Prober:
         # Local times of the latest evidence and communication per connector; float arrays
         # hold no float objects, which halves the module's memory.
         self.last_ev = array("d", (NEVER, NEVER, NEVER, NEVER))
-        self.last_comm = array("d", (NEVER, NEVER, NEVER, NEVER))
+        self.last_comm = None  # made on the first communication
         self.prior = misses_needed(params.loss)
         self.misses = self.prior
         self.limit = silence_limit(params, self.misses)
@@ -106,14 +106,18 @@ class Prober:
 
     def comm(self, now, c):
         self.last_ev[c] = now
-        self.last_comm[c] = now
+        lc = self.last_comm
+        if lc is None:
+            lc = self.last_comm = array("d", (NEVER, NEVER, NEVER, NEVER))
+        lc[c] = now
         self.any_comm = now
 
     def absent(self, c):
         """Nobody answered a handshake on c: it is inactive."""
         self.suspect &= ~(1 << c)
         self.last_ev[c] = NEVER
-        self.last_comm[c] = NEVER
+        if self.last_comm is not None:
+            self.last_comm[c] = NEVER
 
     def _reestimate(self):
         total = self.lost + self.got

@@ -168,6 +168,10 @@ class Configuration:
 
     # -- helpers for hosts and observers -------------------------------------------
 
+    def iter_links(self):
+        """The Link objects, unsorted (in a fixed order): cheaper than link_objects()."""
+        return self._iter_links()
+
     def link_objects(self):
         """The Link objects, in the order of `.links`."""
         return sorted(self._iter_links(), key=str)

@@ -15,7 +15,7 @@ def link_ports(link):
 def make_world(robot, params=None, seed=0, observer=None, **kw):
     """A world hosting one controller per module of `robot` (a Configuration or a spec)."""
     cfg = robot if isinstance(robot, Configuration) else configuration(robot)
-    links = [link_ports(link) for link in cfg.link_objects()]
+    links = (link_ports(link) for link in cfg.iter_links())
     return World(cfg.modules, links, params or LinkParams(), seed=seed, observer=observer, **kw)
 
 

@@ -21,10 +21,16 @@ _CONNECTOR_NOTES = ("absent", "suspect", "retry", "bad_frame", "dock", "undock",
 
 
 class Observer:
-    def __init__(self, frames=False, joints=False):
+    def __init__(self, frames=False, joints=False, notes=None):
+        """notes: the kinds of controller notes to keep (default: all).  Whatever is kept,
+        `last[kind]` is the time of the latest note of each kind and `counts[kind]` their
+        number, so that a benchmark can watch a million modules without a trace."""
         self.frames = frames
         self.joints = joints
+        self.keep = None if notes is None else frozenset(notes)
         self.records = []  # (t, module number or -1 for the world, what, detail)
+        self.last = {}
+        self.counts = {}
         self.names = None
 
     def bind(self, world):
@@ -32,7 +38,10 @@ class Observer:
 
     # -- from the world ------------------------------------------------------------------
     def note(self, t, i, what, detail):
-        self.records.append((t, i, what, detail))
+        self.last[what] = t
+        self.counts[what] = self.counts.get(what, 0) + 1
+        if self.keep is None or what in self.keep:
+            self.records.append((t, i, what, detail))
 
     def world(self, t, what, arg):
         self.records.append((t, -1, what, arg))

@@ -10,20 +10,24 @@ port j*4+c' at the other end of connector c of module i, or -1), so a million mo
 cost a few dozen bytes each here; the controller objects are the rest.
 
 Timing:
-* a handshake edge reaches the neighbour one bit time later (its polling loop);
-* a frame of n bytes arrives 10·n/baud after it was sent, unless `loss` drops it;
+* a handshake edge reaches the neighbour at once (its polling delay is part of T3);
+* a frame of n bytes starts T3 (the sender's preparation time) after the SEND action and
+  arrives 10·n/baud later, unless `loss` drops it;
 * a probing pulse is narrow: it arrives at once, unless `loss` drops it;
 * each module's clock runs at 1 + drift (drift uniform in ±drift_ppm, from the seed):
   controllers read and set timers in local seconds.
 """
 
+import gc
 import heapq
 import random
 from array import array
+from collections import deque
 
 from ..core import actions as A
 from ..core.controller import Controller
 from ..core.rng import derive_seed
+from ..model._bulk import gc_paused
 from .engine import Engine
 from .observer import Observer
 
@@ -34,6 +38,10 @@ EV_BOOT = 3
 EV_WORLD = 4  # a topology or loss event from the scenario
 
 _HOST_SEED_SALT = 0x5EED
+
+# Action codes as module globals: the dispatch in _do is the host's hottest code.
+_TIMER, _LINE, _PROBE, _SEND, _NOTE = A.TIMER, A.LINE, A.PROBE, A.SEND, A.NOTE
+_JOINT, _DOCK, _UNDOCK = A.JOINT, A.DOCK, A.UNDOCK
 
 
 class World:
@@ -55,8 +63,11 @@ class World:
         self.present = bytearray()
         self.obs.bind(self)
         self.frames_sent = 0
+        self.frames_by_kind = {}  # message kind -> frames sent (repeats included)
         self.frames_lost = 0
         self.pulses_lost = 0
+        self._edges = deque()  # handshake edges of this instant, not yet delivered
+        self._draining = False
         self.events = 0  # heap events processed
         self.pulses = 0  # probing pulses delivered (synchronously, not through the heap)
         # Modules boot at random moments within one pulse spacing, as after power-up.
@@ -182,37 +193,67 @@ class World:
     # -- carrying out actions -------------------------------------------------------------
     def _do(self, i, t, acts):
         eng = self.engine
-        p = self.p
         for op, a, b in acts:
-            if op == A.TIMER:
-                eng.at(t + b / self.rate[i], EV_TIMER, i, a)
-            elif op == A.PROBE:
-                self._pulse(i, t, a)
-            elif op == A.LINE:
+            if op == _TIMER:
+                eng.seq += 1
+                heapq.heappush(eng.heap, (t + b / self.rate[i], eng.seq, EV_TIMER, i, a, None))
+            elif op == _LINE:
+                # A handshake edge is seen by the neighbour at the same instant (its polling
+                # delay is part of T3).  It waits in a first-in first-out queue until the
+                # actions of this event are all carried out, so that causes still come
+                # before effects, at a fraction of a heap event's cost.
                 port = i * 4 + a
                 self.out_level[port] = b
                 q = self.peer[port]
                 if q >= 0:
-                    eng.at(t + p.bit, EV_LINE, q >> 2, q & 3, b)
-            elif op == A.SEND:
-                self.frames_sent += 1
-                q = self.peer[i * 4 + a]
-                self.obs.frame_sent(t, i, a, b)
-                if q < 0 or not self.alive[q >> 2]:
-                    continue
-                if self.loss and self.rng.random() < self.loss:
-                    self.frames_lost += 1
-                    self.obs.frame_lost(t, i, a)
-                    continue
-                eng.at(t + p.frame_time(len(b)), EV_FRAME, q >> 2, q & 3, (i * 4 + a, b))
-            elif op == A.NOTE:
+                    self._edges.append((q, b))
+            elif op == _PROBE:
+                self._pulse(i, t, a)
+            elif op == _SEND:
+                self._send(i, t, a, b)
+            elif op == _NOTE:
                 self.obs.note(t, i, a, b)
-            elif op == A.JOINT:
+            elif op == _JOINT:
                 self.obs.joint(t, i, a, b)
-            elif op == A.DOCK or op == A.UNDOCK:
-                self.obs.note(t, i, "dock" if op == A.DOCK else "undock", a)
-                if op == A.UNDOCK:
+            elif op == _DOCK or op == _UNDOCK:
+                self.obs.note(t, i, "dock" if op == _DOCK else "undock", a)
+                if op == _UNDOCK:
                     self._detach_port(i * 4 + a)
+        if self._edges and not self._draining:
+            self._drain(t)
+
+    def _send(self, i, t, c, frame):
+        self.frames_sent += 1
+        kind = frame[0] >> 2
+        self.frames_by_kind[kind] = self.frames_by_kind.get(kind, 0) + 1
+        start = t + self.p.t3 / self.rate[i]  # the sender's preparation time, then data
+        self.obs.frame_sent(start, i, c, frame)
+        q = self.peer[i * 4 + c]
+        if q < 0 or not self.alive[q >> 2]:
+            return
+        if self.loss and self.rng.random() < self.loss:
+            self.frames_lost += 1
+            self.obs.frame_lost(start, i, c)
+            return
+        eng = self.engine
+        eng.seq += 1
+        arrive = start + self.p.frame_time(len(frame))
+        heapq.heappush(eng.heap, (arrive, eng.seq, EV_FRAME, q >> 2, q & 3, (i * 4 + c, frame)))
+
+    def _drain(self, t):
+        """Deliver the handshake edges raised at time t, in the order they were raised."""
+        edges = self._edges
+        self._draining = True
+        try:
+            while edges:
+                q, level = edges.popleft()
+                j = q >> 2
+                if self.alive[j]:
+                    more = self.ctl[j].on_line(t * self.rate[j], q & 3, level)
+                    if more:
+                        self._do(j, t, more)
+        finally:
+            self._draining = False
 
     def _pulse(self, i, t, mask):
         peer = self.peer
@@ -238,6 +279,15 @@ class World:
     # -- the loop ------------------------------------------------------------------------
     def run(self, until):
         """Process every event up to and including time `until`."""
+        # The loop makes no reference cycles, while a collection would traverse every
+        # module's state again and again: pause the cyclic collector meanwhile, and move
+        # what exists so far out of its sight (freeze), so that the collections that run
+        # between calls stay cheap too.  Garbage made here is freed by reference counting.
+        gc.freeze()
+        with gc_paused():
+            return self._run(until)
+
+    def _run(self, until):
         eng = self.engine
         heap = eng.heap
         pop = heapq.heappop
@@ -248,7 +298,6 @@ class World:
         peer = self.peer
         do = self._do
         rnd = self.rng.random
-        PROBE, TIMER = A.PROBE, A.TIMER
         n = 0
         npulse = 0
         while heap and heap[0][0] <= until:
@@ -259,8 +308,9 @@ class World:
                 if not alive[i]:
                     continue
                 acts = ctl[i].on_timer(t * rate[i], a)
-                # The probing tick's usual answer, (PROBE, TIMER), is handled inline.
-                if len(acts) == 2 and acts[0][0] == PROBE and acts[1][0] == TIMER:
+                # The probing tick's usual answer, the cached tuple (PROBE, TIMER), is
+                # handled inline (every other answer is a list).
+                if acts.__class__ is tuple and len(acts) == 2:
                     mask = acts[0][1]
                     base = i * 4
                     loss = self.loss
