@@ -3,13 +3,14 @@
 import networkx as nx
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-from negutil import check_component, negotiate
 
 from conro.core.messages import K_ECHO, K_EXPLORE, K_START, START_SIZE
 from conro.core.params import LinkParams
 from conro.core.tasks import make_task
 from conro.model import configuration
 from conro.model.random_shapes import random_configuration, random_tree
+
+from negutil import check_component, negotiate
 
 P = LinkParams()
 SETTLE = 2.0  # probing has found every link by then
