@@ -133,14 +133,13 @@ class Controller:
     # -- probing ------------------------------------------------------------------------
     def _tick(self, now):
         pr = self.prober
-        seen = pr.check_topology(now)
         link = self.link
         busy = 0
         if link is not None:
             st = link.st
             busy = (1 if st[0] else 0) | (2 if st[1] else 0) | (4 if st[2] else 0)
             busy |= 8 if st[3] else 0
-        acts = pr.tick_actions(pr.generate_probe(now, busy), self.p.tick)
+        seen, acts = pr.tick(now, busy)
         topo = pr.topo
         if seen == topo:
             return acts

@@ -33,6 +33,8 @@ NEVER = -1.0e30
 # The tick's actions when nothing changed are cached per pulse mask: a module that only
 # probes allocates nothing per tick.
 _PROBE_ACTIONS = tuple((PROBE, m, None) for m in range(16))
+_NONE = ()
+_BITS = (0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4)  # popcount of a connector mask
 
 
 class Prober:
@@ -45,7 +47,8 @@ class Prober:
         "prior",
         "misses",
         "lost",
-        "got",
+        "since",
+        "lossy_gap",
         "fresh",
         "any_comm",
         "suspect",
@@ -64,8 +67,9 @@ class Prober:
         self.prior = misses_needed(params.loss)
         self.misses = self.prior
         self.limit = silence_limit(params, self.misses)
-        self.lost = 0  # pulses missed from live neighbours (estimate of loss)
-        self.got = 0
+        self.lost = 0  # pulses missed from live neighbours (estimate of loss) ...
+        self.since = 0.0  # ... since this local time
+        self.lossy_gap = 1.5 * params.tick
         # Communication this recent stands in for a pulse: the neighbour's next evidence
         # (our next tick) still falls inside its silence limit.  5 % of a period margin.
         self.fresh = params.probe_period - params.tick - 0.05 * params.probe_period
@@ -78,28 +82,22 @@ class Prober:
     # -- evidence ------------------------------------------------------------------------
     def pulse(self, now, c):
         """A probing pulse arrived on c.  Returns the (empty) actions of on_probe."""
-        last = self.last_ev[c]
-        self.last_ev[c] = now
-        if self.topo >> c & 1:
-            # The gap since the last evidence, in pulse spacings, counts the pulses loss took
-            # (a cut never counts: it ends in a failed handshake and resets last_ev).
-            gap = now - last
-            tick = self.p.tick
-            if gap > 1.5 * tick:
-                self.lost += int(gap / tick + 0.5) - 1
-                self._reestimate()
-            self.got += 1
-            if self.got > 4096:  # forget slowly: loss may change
-                self.got >>= 1
-                self.lost >>= 1
-        return ()
+        ev = self.last_ev
+        gap = now - ev[c]
+        ev[c] = now
+        # The gap since the last evidence, in pulse spacings, counts the pulses loss took
+        # (a cut never counts: it ends in a failed handshake and resets last_ev).
+        if gap > self.lossy_gap and self.topo >> c & 1:
+            self.lost += int(gap / self.p.tick + 0.5) - 1
+            self._reestimate(now)
+        return _NONE
 
     def confirmed(self, now, c):
         """The suspect connector c answered a handshake: its silence was loss."""
         self.suspect &= ~(1 << c)
         missed = int((now - self.last_ev[c]) / self.p.tick)
         self.lost += missed if missed > 1 else 1
-        self._reestimate()
+        self._reestimate(now)
 
     def evidence(self, now, c):
         self.last_ev[c] = now
@@ -119,9 +117,15 @@ class Prober:
         if self.last_comm is not None:
             self.last_comm[c] = NEVER
 
-    def _reestimate(self):
-        total = self.lost + self.got
-        m = misses_needed(self.lost / total) if total else 1
+    def _reestimate(self, now):
+        # Pulses that arrived: one per active connector and pulse spacing, less those lost.
+        expected = (now - self.since) / self.p.tick * _BITS[self.topo]
+        if expected > 4096:  # forget slowly: loss may change
+            self.since = now - (now - self.since) * 0.5
+            self.lost >>= 1
+            expected *= 0.5
+        total = expected if expected > self.lost else self.lost
+        m = misses_needed(self.lost / total) if total > 0 else 1
         if m < self.prior:
             m = self.prior
         if m != self.misses:
@@ -129,23 +133,28 @@ class Prober:
             self.limit = silence_limit(self.p, m)
 
     # -- the periodic procedures ---------------------------------------------------------
-    def check_topology(self, now):
-        """CheckTopology: the mask of connectors with evidence inside the silence limit."""
+    def tick(self, now, busy):
+        """One tick: CheckTopology, then GenerateProbe.
+
+        Returns (seen, actions): the mask of connectors with evidence inside the silence
+        limit, and the tick's actions (PROBE mask, next TIMER) as one cached tuple per
+        mask, so that a module that only probes allocates nothing.  `busy` masks the
+        connectors in the middle of a handshake: no pulse is needed on them.
+        """
+        # CheckTopology
         limit = self.limit
         ev = self.last_ev
-        topo = 0
+        seen = 0
         if now - ev[0] <= limit:
-            topo = 1
+            seen = 1
         if now - ev[1] <= limit:
-            topo |= 2
+            seen |= 2
         if now - ev[2] <= limit:
-            topo |= 4
+            seen |= 4
         if now - ev[3] <= limit:
-            topo |= 8
-        return topo
-
-    def generate_probe(self, now, busy):
-        """GenerateProbe: the mask of connectors to pulse; `busy` masks those mid-handshake."""
+            seen |= 8
+        # GenerateProbe: every inactive connector, and every active one whose last
+        # communication is too old to count as evidence for the neighbour.
         mask = 15 & ~busy
         topo = self.topo
         if topo and now - self.any_comm < self.fresh:
@@ -154,15 +163,11 @@ class Prober:
             for c in range(4):
                 if topo >> c & 1 and now - lc[c] < fresh:
                     mask &= ~(1 << c)
-        return mask
-
-    def tick_actions(self, mask, tick_delay):
-        """(PROBE mask, next TIMER) as one cached tuple per mask."""
         if mask != self._cache_mask:
             self._cache_mask = mask
-            timer = (TIMER, self.tick_key, tick_delay)
+            timer = (TIMER, self.tick_key, self.p.tick)
             self._cache = (_PROBE_ACTIONS[mask], timer) if mask else (timer,)
-        return self._cache
+        return seen, self._cache
 
 
 def topology_note(old, new):
