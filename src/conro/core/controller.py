@@ -134,12 +134,7 @@ class Controller:
     def _tick(self, now):
         pr = self.prober
         link = self.link
-        busy = 0
-        if link is not None:
-            st = link.st
-            busy = (1 if st[0] else 0) | (2 if st[1] else 0) | (4 if st[2] else 0)
-            busy |= 8 if st[3] else 0
-        seen, acts = pr.tick(now, busy)
+        seen, acts = pr.tick(now, 0 if link is None else link.busy_mask())
         topo = pr.topo
         if seen == topo:
             return acts

@@ -40,6 +40,12 @@ BACKOFF = 5  # sender: a try failed; waits a random time before the next
 
 STATE_NAMES = ("idle", "req", "", "ackw", "ans", "backoff")
 
+# Offsets in Link.b of the per-connector bytes (the state is at offset 0).
+_LV = 4
+_TX = 8
+_RX = 12
+_TR = 16
+
 MAX_TRIES = 16  # 0.3 loss loses a message this often: 4e-9
 
 
@@ -59,36 +65,39 @@ class Link:
     __slots__ = (
         "up",
         "p",
-        "st",
-        "level",
+        "b",
         "token",
         "queue",
-        "txseq",
-        "rxseq",
-        "tries",
         "bytes_sent",
-        "due",
-        "ends",
+        "t",
     )
 
     def __init__(self, up, params):
         self.up = up
         self.p = params
-        # Byte arrays, not lists: a module's link layer costs a few hundred bytes.
-        self.st = bytearray(4)  # IDLE
-        self.level = bytearray(4)  # incoming line level seen on each connector
+        # One byte array holds the five per-connector bytes (state, incoming line level,
+        # send sequence, last received tag, tries) and one float array the two times, so
+        # that a module's link layer costs a few hundred bytes.
+        b = bytearray(20)
+        for c in range(4):
+            b[_TX + c] = 2  # bit 0: sequence bit; bit 1: the next frame is fresh
+            b[_RX + c] = 255  # seq | fresh << 1 of the last frame delivered up; none yet
+        self.b = b
         self.token = array("H", (0, 0, 0, 0))  # wraps at 65536: timers live < 1 s
         self.queue = None  # per connector: None or a list of (kind, payload)
-        self.txseq = bytearray(b"\x02\x02\x02\x02")  # bit 0: sequence; bit 1: fresh
-        self.rxseq = bytearray(b"\xff\xff\xff\xff")  # seq | fresh << 1 last delivered
-        self.tries = bytearray(4)
-        self.due = array("d", (0.0, 0.0, 0.0, 0.0))  # local time the latest timer fires
-        self.ends = array("d", (0.0, 0.0, 0.0, 0.0))  # local time our frame's last byte leaves
+        # local times: [c] when the latest timer fires, [4 + c] when our frame's last byte
+        # leaves
+        self.t = array("d", (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0))
         self.bytes_sent = 0  # every frame put on the wire, repeats included
 
     # -- helpers -----------------------------------------------------------------------
     def busy(self, c):
-        return self.st[c] != IDLE
+        return self.b[c] != IDLE
+
+    def busy_mask(self):
+        """Connectors in the middle of a handshake, as a mask."""
+        b = self.b
+        return (1 if b[0] else 0) | (2 if b[1] else 0) | (4 if b[2] else 0) | (8 if b[3] else 0)
 
     def pending(self, c):
         q = self.queue
@@ -108,28 +117,28 @@ class Link:
     def _timer(self, now, out, c, delay):
         t = (self.token[c] + 1) & 0xFFFF
         self.token[c] = t
-        self.due[c] = now + delay
+        self.t[c] = now + delay
         out.append((TIMER, t * SLOTS + c, delay))
 
     def _request(self, now, out, c):
         # Start a send, unless the neighbour is already asking to send to us: answer it
         # first; our own frame waits in the queue.
-        if self.level[c]:
+        if self.b[_LV + c]:
             self._answer(now, out, c)
             return
-        self.st[c] = REQ
+        self.b[c] = REQ
         out.append((LINE, c, 1))
         self._timer(now, out, c, self.p.t1)
 
     def _answer(self, now, out, c):
-        self.st[c] = ANS
+        self.b[c] = ANS
         out.append((LINE, c, 1))
         # T2 runs to the first byte; the frame reaches us at its last byte.
         self._timer(now, out, c, self.p.t2 + self.p.frame_time(MAX_FRAME))
 
     def _idle(self, now, out, c):
-        self.st[c] = IDLE
-        if self.level[c]:
+        self.b[c] = IDLE
+        if self.b[_LV + c]:
             self._answer(now, out, c)  # an edge we could not take while busy
         elif self.queue is not None and self.queue[c]:  # None or empty: nothing to send
             self._request(now, out, c)
@@ -143,18 +152,18 @@ class Link:
             q[c] = [(kind, payload)]
         else:
             q[c].append((kind, payload))
-        if self.st[c] == IDLE:
+        if self.b[c] == IDLE:
             self._request(now, out, c)
 
     def drop_queue(self, c):
         if self.queue is not None:
             self.queue[c] = None
-        self.tries[c] = 0
+        self.b[_TR + c] = 0
 
     # -- from the host -----------------------------------------------------------------
     def on_line(self, now, c, level, out):
-        self.level[c] = level
-        st = self.st[c]
+        self.b[_LV + c] = level
+        st = self.b[c]
         if level:
             if st == REQ:  # (B) the receiver answered
                 self.up.link_evidence(now, c)
@@ -162,13 +171,13 @@ class Link:
             elif st == IDLE or st == BACKOFF:  # the neighbour wants to send to us
                 self.up.link_evidence(now, c)
                 self._answer(now, out, c)
-        elif st == ACKW and now >= self.ends[c] - 0.5 * self.p.t3:
+        elif st == ACKW and now >= self.t[4 + c] - 0.5 * self.p.t3:
             # The receiver dropped its line: it has the frame.  A fall long before our
             # last byte is no acknowledgement: it is the other module's point C, both
             # having requested at once.  (Half of T3 absorbs the clocks' drift.)
             self.up.link_evidence(now, c)
-            self.tries[c] = 0
-            self.txseq[c] = (self.txseq[c] & 1) ^ 1
+            self.b[_TR + c] = 0
+            self.b[_TX + c] = (self.b[_TX + c] & 1) ^ 1
             kind = self._pop(c)
             self.token[c] = (self.token[c] + 1) & 0xFFFF  # forget the ack timer
             self.up.link_delivered(now, c, kind)
@@ -177,18 +186,18 @@ class Link:
     def _transmit(self, now, c, out):
         """(C) drop the line, (D) the frame leaves T3 later; then wait for the ack."""
         kind, payload = self.queue[c][0]
-        tx = self.txseq[c]
+        tx = self.b[_TX + c]
         frame = encode_frame(kind, tx & 1, payload, tx >> 1)
-        self.st[c] = ACKW
+        self.b[c] = ACKW
         self.bytes_sent += len(frame)
         out.append((LINE, c, 0))
         out.append((SEND, c, frame))
         p = self.p
         end = now + p.t3 + p.frame_time(len(frame))
-        self.ends[c] = end
+        self.t[4 + c] = end
         # The receiver's line falls one poll after the last byte; allow a few.
         deadline = end + 4 * p.bit
-        if deadline > self.due[c]:
+        if deadline > self.t[c]:
             self._timer(now, out, c, deadline - now)
         # else the T1 timer, still armed, fires later and serves as the ack deadline.
 
@@ -199,37 +208,37 @@ class Link:
             return
         kind, seq, fresh, payload = got
         self.up.link_evidence(now, c)
-        if self.st[c] == ANS:
+        if self.b[c] == ANS:
             out.append((LINE, c, 0))  # acknowledge
             self.token[c] = (self.token[c] + 1) & 0xFFFF
             self._idle(now, out, c)
         # else: both sides requested at once and this frame crossed ours; no ack is
         # possible, the sender will try again and we drop the copy below.
         tag = seq | (fresh << 1)
-        if tag != self.rxseq[c]:
-            self.rxseq[c] = tag
+        if tag != self.b[_RX + c]:
+            self.b[_RX + c] = tag
             self.up.link_received(now, c, kind, payload)
 
     def on_timer(self, now, c, token, out):
         if token != self.token[c]:
             return  # replaced by a later timer
-        st = self.st[c]
+        st = self.b[c]
         if st == REQ:  # T1: nobody there
             out.append((LINE, c, 0))
-            self.st[c] = IDLE
+            self.b[c] = IDLE
             self.drop_queue(c)
             self.up.link_absent(now, c)
         elif st == ACKW:  # no acknowledgement: the frame was lost
-            n = self.tries[c] + 1
+            n = self.b[_TR + c] + 1
             if n >= MAX_TRIES:
                 kind = self._pop(c)
-                self.tries[c] = 0
+                self.b[_TR + c] = 0
                 self.up.link_gave_up(now, c, kind)
                 self._idle(now, out, c)
                 return
-            self.tries[c] = n
+            self.b[_TR + c] = n
             self.up.link_retry(now, c)
-            self.st[c] = BACKOFF
+            self.b[c] = BACKOFF
             # Long enough for the receiver's T2 to run out, random so that two modules
             # that collided do not collide again.
             p = self.p
@@ -239,18 +248,18 @@ class Link:
             out.append((LINE, c, 0))
             # If the neighbour's line is still High it may be answering us in turn: wait a
             # random moment before answering it again, or the two could answer forever.
-            self.st[c] = BACKOFF
+            self.b[c] = BACKOFF
             self._timer(now, out, c, self.p.t3 + self.p.t1 * self.up.rng.uniform())
         elif st == BACKOFF:
             self._idle(now, out, c)
 
     def reset(self, c, out):
         """Forget everything on c (the connector was found inactive)."""
-        if self.st[c] != IDLE:
+        if self.b[c] != IDLE:
             out.append((LINE, c, 0))
-        self.st[c] = IDLE
+        self.b[c] = IDLE
         self.token[c] = (self.token[c] + 1) & 0xFFFF
-        self.level[c] = 0
+        self.b[_LV + c] = 0
         self.drop_queue(c)
-        self.txseq[c] = 2
-        self.rxseq[c] = 255
+        self.b[_TX + c] = 2
+        self.b[_RX + c] = 255

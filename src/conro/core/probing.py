@@ -42,7 +42,6 @@ class Prober:
         "p",
         "topo",
         "last_ev",
-        "last_comm",
         "limit",
         "prior",
         "misses",
@@ -62,8 +61,8 @@ class Prober:
         self.topo = 0  # bit c set: connector c is active (CurrentLocalTopology)
         # Local times of the latest evidence and communication per connector; float arrays
         # hold no float objects, which halves the module's memory.
-        self.last_ev = array("d", (NEVER, NEVER, NEVER, NEVER))
-        self.last_comm = None  # made on the first communication
+        # [c]: latest evidence on connector c; [4 + c]: latest communication on it.
+        self.last_ev = array("d", (NEVER, NEVER, NEVER, NEVER, NEVER, NEVER, NEVER, NEVER))
         self.prior = misses_needed(params.loss)
         self.misses = self.prior
         self.limit = silence_limit(params, self.misses)
@@ -73,7 +72,7 @@ class Prober:
         # Communication this recent stands in for a pulse: the neighbour's next evidence
         # (our next tick) still falls inside its silence limit.  5 % of a period margin.
         self.fresh = params.probe_period - params.tick - 0.05 * params.probe_period
-        self.any_comm = NEVER  # latest of last_comm: lets the tick skip the loop below
+        self.any_comm = NEVER  # latest communication anywhere: lets the tick skip a loop
         self.suspect = 0  # connectors silent too long, with a PING handshake under way
         self.tick_key = SLOT_PROBE  # token 0: the tick is never replaced
         self._cache_mask = -1
@@ -103,19 +102,16 @@ class Prober:
         self.last_ev[c] = now
 
     def comm(self, now, c):
-        self.last_ev[c] = now
-        lc = self.last_comm
-        if lc is None:
-            lc = self.last_comm = array("d", (NEVER, NEVER, NEVER, NEVER))
-        lc[c] = now
+        ev = self.last_ev
+        ev[c] = now
+        ev[4 + c] = now
         self.any_comm = now
 
     def absent(self, c):
         """Nobody answered a handshake on c: it is inactive."""
         self.suspect &= ~(1 << c)
         self.last_ev[c] = NEVER
-        if self.last_comm is not None:
-            self.last_comm[c] = NEVER
+        self.last_ev[4 + c] = NEVER
 
     def _reestimate(self, now):
         # Pulses that arrived: one per active connector and pulse spacing, less those lost.
@@ -159,9 +155,8 @@ class Prober:
         topo = self.topo
         if topo and now - self.any_comm < self.fresh:
             fresh = self.fresh
-            lc = self.last_comm
             for c in range(4):
-                if topo >> c & 1 and now - lc[c] < fresh:
+                if topo >> c & 1 and now - ev[4 + c] < fresh:
                     mask &= ~(1 << c)
         if mask != self._cache_mask:
             self._cache_mask = mask
