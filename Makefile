@@ -30,6 +30,7 @@ lint: $(STAMP)
 
 bench: $(STAMP)
 	$(BIN)/python bench/probing.py
+	$(BIN)/python bench/negotiation.py
 
 clean:
 	rm -rf $(VENV) .mpy conro-demo .pytest_cache
