@@ -24,12 +24,16 @@ def graph(cfg):
     return g
 
 
-def messages(world):
-    return sum(c.sent for c in world.ctl)
+NEGOTIATION = (K_EXPLORE, K_ECHO, K_START)
 
 
 def by_kind(world):
-    return dict(world.frames_by_kind)  # no loss, no collision here: each frame once
+    # no loss and no collision here: each message is one frame
+    return {k: n for k, n in world.frames_by_kind.items() if k in NEGOTIATION}
+
+
+def messages(world):
+    return sum(by_kind(world).values())
 
 
 def hop_time(nbytes):

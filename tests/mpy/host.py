@@ -12,14 +12,32 @@ from conro.core import actions as A
 from conro.core.controller import Controller
 from conro.core.params import LinkParams
 from conro.core.rng import derive_seed
+from conro.core.rules import ANY, RuleTable
+from conro.core.shape import GAIT_NAMES
 
 P = LinkParams()
+# A small rule table: a pitch wave for chains, a two-phase step for legged shapes.
+RULES = RuleTable(
+    GAIT_NAMES,
+    (
+        ("hold", 1.0, (127,), (127,)),
+        ("wave", 2.0, (127, 160, 180, 160, 127, 94, 74, 94), (127,)),
+        ("step", 1.5, (100, 150), (110, 144)),
+    ),
+    (
+        (ANY, 1, ANY, ANY, 0, 65535, 1, (0.0, -0.25, 0.0, 0.0, 0.0, 0.0)),
+        (ANY, ANY, 2, ANY, 0, 65535, 2, (0.0, 0.0, 0.5, 0.5, 0.0, 0.0)),
+        (ANY, ANY, ANY, ANY, 0, 65535, 0, (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)),
+    ),
+)
 
 
 class Host:
     def __init__(self, names, links, seed):
         self.names = names
-        self.ctl = [Controller(derive_seed(seed, i), P) for i in range(len(names))]
+        self.ctl = [Controller(derive_seed(seed, i), P, RULES) for i in range(len(names))]
+        self.moves = 0
+        self.checksum = 0
         self.peer = {}
         for a, ca, b, cb in links:
             pa = names.index(a) * 4 + ca
@@ -55,6 +73,9 @@ class Host:
                 q = self.peer.get(i * 4 + a)
                 if q is not None:
                     self.at(t + P.t3 + P.frame_time(len(b)), 3, q >> 2, q & 3, b)
+            elif op == A.JOINT:
+                self.moves += 1
+                self.checksum = (self.checksum * 31 + int(t * 1000) * 7 + i * 3 + b) % 1000000007
             elif op == A.NOTE and a == "agreed":
                 self.notes.append((int(t * 1000000), self.names[i]))
 
@@ -91,7 +112,8 @@ def report(title, names, links, tasks, seed):
             print("%s none" % names[i])
             continue
         print(
-            "%s task=%d key=%d/%d/%d parent=%d depth=%d total=%d edges=%d root=%d state=%d"
+            "%s task=%d key=%d/%d/%d parent=%d depth=%d total=%d gait=%d role=%s axial=%d "
+            "root=%d state=%d pitch=%d yaw=%d"
             % (
                 names[i],
                 n.task,
@@ -101,13 +123,18 @@ def report(title, names, links, tasks, seed):
                 n.parent,
                 n.depth,
                 n.total,
-                n.edges,
+                n.gait,
+                n.role,
+                n.axial,
                 1 if n.root else 0,
                 n.state,
+                host.ctl[i].pitch,
+                host.ctl[i].yaw,
             )
         )
     for t, name in host.notes:
         print("agreed %s at %d us" % (name, t))
+    print("joint moves %d, checksum %d" % (host.moves, host.checksum))
 
 
 def main():

@@ -13,17 +13,36 @@ index, no global address, no module count.
     on_task(now, task)           a task was given to this module from outside
     send(now, c, payload)        application data to the neighbour on c (hosts, tests)
 
+Every module holds the same decision rules (a rules.RuleTable, like firmware); without
+one it only knows how to hold still.
+
 Every method returns a sequence of actions (possibly a shared empty tuple; never mutate it).
 """
 
 from .actions import JOINT, NOTE
+from .behaviour import SLOT_BEHAVIOUR, Runner
 from .joints import PITCH, STEP_STRAIGHT, clamp_step
 from .link import Link
-from .messages import K_ECHO, K_EXPLORE, K_START, decode_echo, decode_explore, decode_start
-from .negotiation import Negotiation
+from .messages import (
+    K_ECHO,
+    K_EXPLORE,
+    K_START,
+    K_SYNC,
+    STAMPED,
+    decode_echo,
+    decode_explore,
+    decode_start,
+    decode_sync,
+    stamp,
+)
+from .negotiation import SLOT_SYNC, Negotiation
 from .probing import Prober, topology_note
 from .rng import Rng
+from .rules import hold_table
+from .shape import GAIT_NAMES
 from .wire import K_APP, K_PING
+
+_HOLD = hold_table(GAIT_NAMES)
 
 EMPTY = ()
 
@@ -40,12 +59,15 @@ class Controller:
         "received",
         "bad_frames",
         "neg",
+        "rules",
+        "runner",
         "_out",
         "on_probe",
     )
 
-    def __init__(self, seed, params):
+    def __init__(self, seed, params, rules=None):
         self.p = params
+        self.rules = rules if rules is not None else _HOLD
         self.rng = Rng(seed)
         self.link = None  # the handshake machines, made on the first communication
         self.prober = Prober(params)
@@ -59,6 +81,7 @@ class Controller:
         self.received = 0
         self.bad_frames = 0
         self.neg = None  # DISTINCT state, made when the module first hears of a task
+        self.runner = None  # the behaviour being run, made when the first one starts
         self._out = None
 
     # -- what the module knows of itself -------------------------------------------------
@@ -76,7 +99,12 @@ class Controller:
             return self._tick(now)
         slot = key & 7
         if slot >= 4:
-            return EMPTY  # no other timers yet
+            out = self._out = []
+            if slot == SLOT_BEHAVIOUR and self.runner is not None:
+                self.runner.on_timer(now, key >> 3, out)
+            elif slot == SLOT_SYNC and self.neg is not None:
+                self.neg.on_sync_timer(now, key >> 3, out)
+            return out
         out = self._out = []
         (self.link or self._link()).on_timer(now, slot, key >> 3, out)
         return out
@@ -185,17 +213,22 @@ class Controller:
         if kind == K_EXPLORE:
             m = decode_explore(payload)
             if m is not None:
-                self._neg().on_explore(now, c, m[0], m[1], out)
+                self._neg().on_explore(now, c, m[0], m[1], m[2], out)
                 return
         elif kind == K_ECHO:
             m = decode_echo(payload)
             if m is not None:
-                self._neg().on_echo(now, c, m[0], m[1], m[2], m[3], out)
+                self._neg().on_echo(now, c, m[0], m[1], m[2], m[3], m[4], out)
                 return
         elif kind == K_START:
             m = decode_start(payload)
             if m is not None:
-                self._neg().on_start(now, c, m[0], m[1], m[2], m[3], m[4], m[5], out)
+                self._neg().on_start(now, c, *m, out)
+                return
+        elif kind == K_SYNC:
+            m = decode_sync(payload)
+            if m is not None:
+                self._neg().on_sync(now, c, m[0], m[1], out)
                 return
         elif kind == K_APP:
             out.append((NOTE, "app", (c, payload)))
@@ -204,6 +237,12 @@ class Controller:
             return
         self.bad_frames += 1  # a kind we do not know, or a payload of the wrong size
         out.append((NOTE, "bad_frame", c))
+
+    def link_stamp(self, now, kind, payload, transit):
+        """The payload of a frame that leaves now, with its time fields filled in."""
+        if kind in STAMPED and self.neg is not None:
+            return stamp(payload, self.neg.stamp_age(now, transit))
+        return payload
 
     def link_absent(self, now, c):
         self.prober.absent(c)
@@ -222,11 +261,40 @@ class Controller:
         self.bad_frames += 1
         self._out.append((NOTE, "bad_frame", c))
 
-    # -- actuators (used by the behaviour layers) --------------------------------------
+    # -- behaviours (D-BEST) ----------------------------------------------------------
+    def hop_time(self, payload_bytes):
+        """Local seconds a message of this payload takes to cross one link."""
+        return self.p.t3 + self.p.frame_time(payload_bytes + 2)
+
+    def behaviour_start(self, now, neg, out):
+        """The component agreed: select this module's behaviour and run it in step."""
+        choice = self.rules.select(neg.task, neg.gait, neg.role, neg.axial, neg.total)
+        runner = self.runner
+        if runner is None:
+            runner = self.runner = Runner(self)
+        if choice is None:
+            runner.stop()
+            return
+        index, phase = choice
+        runner.run(now, index, self.rules.behaviours[index], phase, neg.ref + neg.lead, out)
+
+    def behaviour_resync(self, now, start, out):
+        if self.runner is not None:
+            self.runner.resync(now, start, out)
+
+    def behaviour_stop(self):
+        if self.runner is not None:
+            self.runner.stop()
+
+    # -- actuators ---------------------------------------------------------------------
     def move_joint(self, joint, step, out):
         step = clamp_step(step)
         if joint == PITCH:
+            if step == self.pitch:
+                return
             self.pitch = step
         else:
+            if step == self.yaw:
+                return
             self.yaw = step
         out.append((JOINT, joint, step))

@@ -60,6 +60,7 @@ class Link:
     up.link_retry(now, c)             a frame on c went unacknowledged; it will be sent again
     up.link_gave_up(now, c, k)        a frame of kind k was lost MAX_TRIES times
     up.link_bad_frame(now, c)         a frame on c did not decode
+    up.link_stamp(now, k, p, transit) the payload p of kind k as it leaves now (time fields)
     """
 
     __slots__ = (
@@ -186,13 +187,14 @@ class Link:
     def _transmit(self, now, c, out):
         """(C) drop the line, (D) the frame leaves T3 later; then wait for the ack."""
         kind, payload = self.queue[c][0]
+        p = self.p
+        payload = self.up.link_stamp(now, kind, payload, p.t3 + p.frame_time(len(payload) + 2))
         tx = self.b[_TX + c]
         frame = encode_frame(kind, tx & 1, payload, tx >> 1)
         self.b[c] = ACKW
         self.bytes_sent += len(frame)
         out.append((LINE, c, 0))
         out.append((SEND, c, frame))
-        p = self.p
         end = now + p.t3 + p.frame_time(len(frame))
         self.t[4 + c] = end
         # The receiver's line falls one poll after the last byte; allow a few.

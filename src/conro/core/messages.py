@@ -3,16 +3,23 @@
 Big-endian, packed with struct (MicroPython has it too); a priority travels plus 32768 as
 an unsigned 16-bit number.  The tree key (priority, epoch, ticket) travels whole in every
 message, so that a message of a tree a module has since left is never taken for one of
-its current tree.
+its current tree.  `info` is the sender's connector on the link (bits 0-1) and whether the
+sender is a spine module (bit 2).
 
-    EXPLORE  task B | prio H | epoch I | ticket I                                  11 bytes
-    ECHO     prio H | epoch I | ticket I | count I | ends I | height I             22 bytes
-    START    task B | prio H | epoch I | ticket I | total I | edges I | height I
-             | depth I                                                             27 bytes
+    EXPLORE  task B | prio H | epoch I | ticket I | info B                         12 bytes
+    ECHO     prio H | epoch I | ticket I | info B | count I | ends I | height I
+             | lateral I | spines I | pieces I | flags B | role B | side B | seg H  40 bytes
+    START    task B | prio H | epoch I | ticket I | info B | total I | depth I | gait B
+             | role B | side B | seg H | index h | axial i | lead f | age d        43 bytes
+    SYNC     prio H | epoch I | ticket I | age d                                   18 bytes
 
-count: modules in the sender's subtree; ends: active connector ends in it (twice its links
-when every module sees the same links); height: its height.  total, edges and height
-describe the whole tree; depth is the receiver's distance from the root.
+ECHO: counts over the sender's subtree (modules, active connector ends, height, lateral
+links, spine modules, spine pieces); flags bit 0: a module with exactly one lateral link,
+bit 1: the subtree holds a spine module, and then (role, side, seg) is the sender's role
+seen from it.  START: the component's module count, the receiver's depth, the gait, the
+receiver's role and axial offset, the lead before the behaviours start, and the age of the
+root's time reference when the frame arrives (filled in as the frame leaves, see
+link.py).  SYNC: the age of the time reference, for the periodic re-synchronisation.
 """
 
 import struct
@@ -20,47 +27,117 @@ import struct
 K_EXPLORE = 3
 K_ECHO = 4
 K_START = 5
+K_SYNC = 6
+STAMPED = (K_START, K_SYNC)  # their last 8 bytes are the age, written as the frame leaves
+
+F_HALF = 1
+F_SPINE = 2
 
 _OFF = 32768
-_EXPLORE = ">BHII"
-_ECHO = ">HIIIII"
-_START = ">BHIIIIII"
+_EXPLORE = ">BHIIB"
+_ECHO = ">HIIBIIIIIIBBBH"
+_START = ">BHIIBIIBBBHhifd"
+_SYNC = ">HIId"
+_AGE = ">d"
 EXPLORE_SIZE = struct.calcsize(_EXPLORE)
 ECHO_SIZE = struct.calcsize(_ECHO)
 START_SIZE = struct.calcsize(_START)
+SYNC_SIZE = struct.calcsize(_SYNC)
 
 
-def encode_explore(task, key):
-    return struct.pack(_EXPLORE, task, key[0] + _OFF, key[1], key[2])
+def encode_explore(task, key, info):
+    return struct.pack(_EXPLORE, task, key[0] + _OFF, key[1], key[2], info)
 
 
 def decode_explore(b):
-    """(task code, key) or None."""
+    """(task code, key, info) or None."""
     if len(b) != EXPLORE_SIZE:
         return None
-    task, prio, epoch, ticket = struct.unpack(_EXPLORE, b)
-    return task, (prio - _OFF, epoch, ticket)
+    task, prio, epoch, ticket, info = struct.unpack(_EXPLORE, b)
+    return task, (prio - _OFF, epoch, ticket), info
 
 
-def encode_echo(key, count, ends, height):
-    return struct.pack(_ECHO, key[0] + _OFF, key[1], key[2], count, ends, height)
+def encode_echo(key, info, counts, flags, role):
+    count, ends, height, lateral, spines, pieces = counts
+    return struct.pack(
+        _ECHO,
+        key[0] + _OFF,
+        key[1],
+        key[2],
+        info,
+        count,
+        ends,
+        height,
+        lateral,
+        spines,
+        pieces,
+        flags,
+        role[0],
+        role[1],
+        role[2],
+    )
 
 
 def decode_echo(b):
-    """(key, count, ends, height) or None."""
+    """(key, info, counts, flags, role) or None; role is (role, side, seg, 0)."""
     if len(b) != ECHO_SIZE:
         return None
-    prio, epoch, ticket, count, ends, height = struct.unpack(_ECHO, b)
-    return (prio - _OFF, epoch, ticket), count, ends, height
+    v = struct.unpack(_ECHO, b)
+    return (v[0] - _OFF, v[1], v[2]), v[3], v[4:10], v[10], (v[11], v[12], v[13], 0)
 
 
-def encode_start(task, key, total, edges, height, depth):
-    return struct.pack(_START, task, key[0] + _OFF, key[1], key[2], total, edges, height, depth)
+def encode_start(task, key, info, total, depth, gait, role, axial, lead):
+    return struct.pack(
+        _START,
+        task,
+        key[0] + _OFF,
+        key[1],
+        key[2],
+        info,
+        total,
+        depth,
+        gait,
+        role[0],
+        role[1],
+        role[2],
+        role[3],
+        axial,
+        lead,
+        0.0,
+    )
 
 
 def decode_start(b):
-    """(task, key, total, edges, height, depth) or None."""
+    """(task, key, info, total, depth, gait, role, axial, lead, age) or None."""
     if len(b) != START_SIZE:
         return None
-    task, prio, epoch, ticket, total, edges, height, depth = struct.unpack(_START, b)
-    return task, (prio - _OFF, epoch, ticket), total, edges, height, depth
+    v = struct.unpack(_START, b)
+    return (
+        v[0],
+        (v[1] - _OFF, v[2], v[3]),
+        v[4],
+        v[5],
+        v[6],
+        v[7],
+        (v[8], v[9], v[10], v[11]),
+        v[12],
+        v[13],
+        v[14],
+    )
+
+
+def encode_sync(key):
+    return struct.pack(_SYNC, key[0] + _OFF, key[1], key[2], 0.0)
+
+
+def decode_sync(b):
+    """(key, age) or None."""
+    if len(b) != SYNC_SIZE:
+        return None
+    prio, epoch, ticket, age = struct.unpack(_SYNC, b)
+    return (prio - _OFF, epoch, ticket), age
+
+
+def stamp(payload, age):
+    """The payload of a START or SYNC with its age field set."""
+    return payload[:-8] + struct.pack(_AGE, age)

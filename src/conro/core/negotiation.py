@@ -1,4 +1,5 @@
-"""DISTINCT: how a module decides which tree it belongs to, and when the tree is done.
+"""DISTINCT and D-BEST: which tree a module belongs to, when the tree is done, and what
+the module does then.
 
 Every module that is given a task (or, under FEATURE, notices a change of its connectors
 while it holds one) starts a tree of its own: it draws a key
@@ -16,24 +17,43 @@ Worse keys are refused: the refuser answers with its own, better EXPLORE if it h
 sent one on that connector, so the loser learns of the winner (echo with extinction).
 EXPLORE of its own key from a neighbour counts as that neighbour's answer (a link that
 closes a cycle).  A module that has an answer from every connector but its parent reports
-ECHO(count, ends, height of its subtree) to the parent; the parent adds the child's report
-to its own.  The module without a parent that has every answer is the root of the one tree
-left: negotiation has terminated, every module of the component holds its task.  It sends
-START down the tree, carrying what the reports gathered (module count, links, height) and
-each module's depth; a module that receives START has agreed and knows it.
+ECHO to the parent, with what its subtree looks like (shape.py); the parent adds the
+child's report to its own.  The module without a parent that has every answer is the root
+of the one tree left: negotiation has terminated, every module of the component holds its
+task.  The root decides the gait from the counts and sends START down the tree: each child
+learns the gait, its own role and axial offset (computed by its parent from the link
+between them), and the shared time reference; it selects its behaviour from the decision
+rules and runs it in step (behaviour.py).  Every SYNC_PERIOD the root re-sends the time
+reference down the tree (SYNC), which bounds the phase error that clock drift causes.
 
-One initiator on a tree of N modules: N-1 EXPLORE, N-1 ECHO, N-1 START, in 3·D hops.
+One initiator on a tree of N modules: N-1 EXPLORE, N-1 ECHO, N-1 START, in 3·D hops;
+behaviour selection adds no message; re-synchronisation costs N-1 messages per period.
 The argument for these bounds and for k initiators is in docs/protocol.md.
 """
 
-from .actions import NOTE
+from .actions import NOTE, SLOTS, TIMER
 from .messages import (
+    F_HALF,
+    F_SPINE,
     K_ECHO,
     K_EXPLORE,
     K_START,
+    K_SYNC,
+    START_SIZE,
     encode_echo,
     encode_explore,
     encode_start,
+    encode_sync,
+)
+from .shape import (
+    ROLE_NONE,
+    ROLE_SPINE,
+    axial_step,
+    is_spine,
+    own_counts,
+    role_from_child,
+    role_from_parent,
+    verdict,
 )
 
 IDLE = 0  # no task yet
@@ -43,7 +63,13 @@ DONE = 3  # START received (or sent, by the root): the component agreed
 
 STATE_NAMES = ("idle", "active", "echoed", "done")
 
+SLOT_SYNC = 6
+SYNC_PERIOD = 10.0  # local seconds between two re-synchronisations from the root
+MAX_LEAD = 2.0  # at most this long between the end of negotiation and the first step
+
 _BITS = (0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4)  # popcount of a connector mask
+_NO_ROLE = (ROLE_NONE, 0, 0, 0)
+_KNOWN = 8  # in `remote`: the neighbour's connector and spine bit are known
 
 
 class Negotiation:
@@ -56,19 +82,25 @@ class Negotiation:
         "waiting",
         "sent",
         "children",
-        "count",
-        "ends",
-        "height",
+        "mask",
+        "remote",
+        "acc",
+        "flags",
+        "found",
         "state",
         "root",
         "total",
-        "edges",
-        "tree_height",
         "depth",
+        "gait",
+        "role",
+        "axial",
+        "lead",
+        "ref",
+        "sync_token",
     )
 
     def __init__(self, ctl):
-        self.ctl = ctl  # for the active connectors, the generator and sending
+        self.ctl = ctl  # for the active connectors, the generator, the rules and sending
         self.task = 0
         self.key = None
         self.max_epoch = 0
@@ -76,15 +108,25 @@ class Negotiation:
         self.waiting = 0  # connectors whose answer is still missing
         self.sent = 0  # connectors that have our EXPLORE of the current key
         self.children = 0  # connectors whose modules reported to us: our subtrees
-        self.count = 0
-        self.ends = 0
-        self.height = 0
+        self.mask = 0  # our active connectors when we joined (our type)
+        # per connector: the neighbour's connector (bits 0-1), whether it is a spine
+        # module (bit 2), known at all (bit 3)
+        self.remote = bytearray(4)
+        # counts over our subtree: modules, connector ends, height, lateral links, spine
+        # modules, spine pieces (shape.py)
+        self.acc = [0, 0, 0, 0, 0, 0]
+        self.flags = 0
+        self.found = None  # our role seen from a subtree that holds the spine, if any
         self.state = IDLE
         self.root = False
         self.total = 0
-        self.edges = 0
-        self.tree_height = 0
         self.depth = 0
+        self.gait = 0
+        self.role = _NO_ROLE
+        self.axial = 0
+        self.lead = 0.0
+        self.ref = 0.0  # local time of the root's reference moment
+        self.sync_token = 0
 
     # -- starting a tree ---------------------------------------------------------------
     def give(self, now, task, priority, out):
@@ -99,7 +141,13 @@ class Negotiation:
         key = (priority, self.max_epoch, self.ctl.rng.next32())
         self._join(now, task, key, -1, out)
 
+    def _info(self, c):
+        return c | (4 if is_spine(self.mask) else 0)
+
     def _join(self, now, task, key, parent, out):
+        if self.state == DONE:
+            self.ctl.behaviour_stop()
+            self.sync_token = (self.sync_token + 1) & 0xFFFF  # a root no longer
         self.task = task
         self.key = key
         self.parent = parent
@@ -109,30 +157,35 @@ class Negotiation:
         if parent >= 0:
             topo |= 1 << parent  # the parent is there: it just spoke to us
             mine &= ~(1 << parent)
+        self.mask = topo
         self.waiting = mine
         self.sent = mine
         self.children = 0
-        self.count = 1
-        self.ends = _BITS[topo]
-        self.height = 0
+        acc = self.acc
+        for i in range(6):
+            acc[i] = 0
+        self.flags = 0
+        self.found = None
         self.state = ACTIVE
         if mine:
-            payload = encode_explore(task, key)
             send = self.ctl.send_message
             for c in range(4):
                 if mine >> c & 1:
-                    send(now, c, K_EXPLORE, payload, out)
+                    send(now, c, K_EXPLORE, encode_explore(task, key, self._info(c)), out)
         self._check(now, out)
 
     # -- messages ----------------------------------------------------------------------
-    def on_explore(self, now, c, task, key, out):
+    def on_explore(self, now, c, task, key, info, out):
         if key[1] > self.max_epoch:
             self.max_epoch = key[1]
         mine = self.key
         if mine is None or key > mine:
+            self.remote[c] = info | _KNOWN
             self._join(now, task, key, c, out)
             return
         bit = 1 << c
+        if key == mine:
+            self.remote[c] = info | _KNOWN
         if key == mine and self.waiting & bit:
             self.waiting &= ~bit  # a link that closes a cycle: both ends explored it
             self._check(now, out)
@@ -142,19 +195,28 @@ class Negotiation:
             self.sent |= bit
             if key < mine and self.state == ACTIVE:
                 self.waiting |= bit
-            self.ctl.send_message(now, c, K_EXPLORE, encode_explore(self.task, mine), out)
+            msg = encode_explore(self.task, mine, self._info(c))
+            self.ctl.send_message(now, c, K_EXPLORE, msg, out)
 
-    def on_echo(self, now, c, key, count, ends, height, out):
+    def on_echo(self, now, c, key, info, counts, flags, role, out):
         if key != self.key:
             return  # the report of a tree we have left
         bit = 1 << c
+        self.remote[c] = info | _KNOWN
         if self.waiting & bit:
             self.waiting &= ~bit
             self.children |= bit
-            self.count += count
-            self.ends += ends
-            if height + 1 > self.height:
-                self.height = height + 1
+            acc = self.acc
+            acc[0] += counts[0]
+            acc[1] += counts[1]
+            if counts[2] + 1 > acc[2]:
+                acc[2] = counts[2] + 1
+            acc[3] += counts[3]
+            acc[4] += counts[4]
+            acc[5] += counts[5]
+            self.flags |= flags & F_HALF
+            if flags & F_SPINE:
+                self.found = role_from_child(role, c, info & 3)
             self._check(now, out)
         elif not self.children & bit:
             # A module that joined after we reported: it hears the end from us.
@@ -162,32 +224,73 @@ class Negotiation:
             if self.state == DONE:
                 self._send_start(now, c, out)
 
-    def on_start(self, now, c, task, key, total, edges, height, depth, out):
+    def on_start(self, now, c, task, key, info, total, depth, gait, role, axial, lead, age, out):
         if key != self.key or c != self.parent or self.state == DONE:
             return
+        self.remote[c] = info | _KNOWN
         self.total = total
-        self.edges = edges
-        self.tree_height = height
         self.depth = depth
+        self.gait = gait
+        self.role = role
+        self.axial = axial
+        self.lead = lead
+        self.ref = now - age
         self._done(now, out)
+
+    def on_sync(self, now, c, key, age, out):
+        if key != self.key or c != self.parent or self.state != DONE:
+            return
+        self.ref = now - age
+        self.ctl.behaviour_resync(now, self.ref + self.lead, out)
+        self._send_sync(now, out)
 
     # -- completion ----------------------------------------------------------------------
     def _check(self, now, out):
         if self.state != ACTIVE or self.waiting:
             return
+        # Every neighbour has spoken: add our own share to the subtree's counts.
+        acc = self.acc
+        mask = self.mask
+        remote_spine = 0
+        for c in range(4):
+            if self.remote[c] & 4 and mask >> c & 1:
+                remote_spine |= 1 << c
+        lat, half, spine, piece = own_counts(mask, remote_spine)
+        acc[0] += 1
+        acc[1] += _BITS[mask]
+        acc[3] += lat
+        acc[4] += spine
+        acc[5] += piece
+        if half:
+            self.flags |= F_HALF
+        if spine:
+            self.found = (ROLE_SPINE, 0, 0, 0)
         if self.parent >= 0:
             self.state = ECHOED
-            msg = encode_echo(self.key, self.count, self.ends, self.height)
-            self.ctl.send_message(now, self.parent, K_ECHO, msg, out)
+            flags = self.flags | (F_SPINE if self.found is not None else 0)
+            role = self.found if self.found is not None else _NO_ROLE
+            p = self.parent
+            msg = encode_echo(self.key, self._info(p), acc, flags, role)
+            self.ctl.send_message(now, p, K_ECHO, msg, out)
             return
         # No parent and every answer in: this tree spans the component.
         self.root = True
-        self.total = self.count
-        self.edges = self.ends // 2
-        self.tree_height = self.height
+        n, ends, height, lateral, spines, pieces = acc
+        edges = ends // 2
+        built_in = verdict(n, edges, lateral, 1 if self.flags & F_HALF else 0, spines, pieces)
+        rules = self.ctl.rules
+        self.gait = rules.gait_for(built_in, n, edges, lateral, spines)
+        self.total = n
         self.depth = 0
-        out.append((NOTE, "terminated", (self.task, self.key[0], self.total, self.edges)))
+        self.role = self.found if (self.found is not None and self.gait >= 3) else _NO_ROLE
+        self.axial = 0
+        # Start together once START has had time to reach the deepest module.
+        lead = (height + 1) * self.ctl.hop_time(START_SIZE)
+        self.lead = lead if lead < MAX_LEAD else MAX_LEAD
+        self.ref = now
+        out.append((NOTE, "terminated", (self.task, self.key[0], n, edges, self.gait)))
         self._done(now, out)
+        self._arm_sync(now, out)
 
     def _done(self, now, out):
         self.state = DONE
@@ -195,13 +298,47 @@ class Negotiation:
         for c in range(4):
             if ch >> c & 1:
                 self._send_start(now, c, out)
-        out.append((NOTE, "agreed", (self.task, self.key[0], self.total, self.depth)))
+        out.append((NOTE, "agreed", (self.task, self.key[0], self.total, self.depth, self.gait)))
+        self.ctl.behaviour_start(now, self, out)
 
     def _send_start(self, now, c, out):
+        r = self.remote[c]
+        child = role_from_parent(self.role, c, r & 3, r >> 2 & 1) if self.gait >= 3 else _NO_ROLE
         msg = encode_start(
-            self.task, self.key, self.total, self.edges, self.tree_height, self.depth + 1
+            self.task,
+            self.key,
+            self._info(c),
+            self.total,
+            self.depth + 1,
+            self.gait,
+            child,
+            self.axial + axial_step(c),
+            self.lead,
         )
         self.ctl.send_message(now, c, K_START, msg, out)
+
+    def stamp_age(self, now, transit):
+        """Age of the time reference when a frame leaving now arrives after `transit`."""
+        return now - self.ref + transit
+
+    # -- re-synchronisation ------------------------------------------------------------
+    def _arm_sync(self, now, out):
+        self.sync_token = t = (self.sync_token + 1) & 0xFFFF
+        out.append((TIMER, t * SLOTS + SLOT_SYNC, SYNC_PERIOD))
+
+    def on_sync_timer(self, now, token, out):
+        if token != self.sync_token or not self.root or self.state != DONE:
+            return
+        self._send_sync(now, out)
+        self._arm_sync(now, out)
+
+    def _send_sync(self, now, out):
+        ch = self.children
+        if ch:
+            msg = encode_sync(self.key)
+            for c in range(4):
+                if ch >> c & 1:
+                    self.ctl.send_message(now, c, K_SYNC, msg, out)
 
     # -- FEATURE -------------------------------------------------------------------------
     def topology_changed(self, now, out):

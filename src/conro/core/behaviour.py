@@ -1,0 +1,77 @@
+"""Running the selected behaviour in step with the rest of the component.
+
+A behaviour is a cycle of joint targets (rules.py).  Every module of a component holds the
+same time reference: the moment the root saw the negotiation end, as a reading of its own
+clock (START and SYNC carry its age, measured as the frame leaves and corrected for the
+frame's time on the wire).  The behaviour starts `lead` seconds after the reference, so
+that every module starts together; a module that hears of the end later joins the cycle
+at the right place.  At local time t the module is at cycle position
+
+    u = ((t - reference - lead) / period + phase) mod 1
+
+and holds the targets of keyframe floor(u · K).  Clocks drift, so the root re-sends the
+reference every SYNC_PERIOD (see negotiation.py): between two of them two modules with
+opposite drifts of d ppm part by at most 2·d·1e-6·SYNC_PERIOD seconds.
+"""
+
+from .actions import NOTE, SLOTS, TIMER
+from .joints import PITCH, YAW
+
+SLOT_BEHAVIOUR = 5
+
+
+class Runner:
+    __slots__ = ("ctl", "beh", "index", "phase", "start", "token", "frame")
+
+    def __init__(self, ctl):
+        self.ctl = ctl
+        self.beh = None
+        self.index = -1
+        self.phase = 0.0
+        self.start = 0.0  # local time at which cycle position `phase` is reached
+        self.token = 0
+        self.frame = -1
+
+    def run(self, now, index, behaviour, phase, start, out):
+        self.beh = behaviour
+        self.index = index
+        self.phase = phase
+        self.start = start
+        self.frame = -1
+        out.append((NOTE, "behaviour", (index, phase)))
+        self._step(now, out)
+
+    def stop(self):
+        self.beh = None
+        self.token = (self.token + 1) & 0xFFFF
+
+    def resync(self, now, start, out):
+        if self.beh is not None:
+            self.start = start
+            self._step(now, out)
+
+    def on_timer(self, now, token, out):
+        if token == self.token and self.beh is not None:
+            self._step(now, out)
+
+    def _step(self, now, out):
+        name, period, pitch, yaw = self.beh
+        self.token = t = (self.token + 1) & 0xFFFF
+        key = t * SLOTS + SLOT_BEHAVIOUR
+        if now < self.start:
+            out.append((TIMER, key, self.start - now))
+            return
+        k = len(pitch) if len(pitch) > len(yaw) else len(yaw)
+        u = ((now - self.start) / period + self.phase) % 1.0
+        f = int(u * k)
+        if f >= k:
+            f = k - 1
+        if f != self.frame:
+            self.frame = f
+            ctl = self.ctl
+            ctl.move_joint(PITCH, pitch[f % len(pitch)], out)
+            ctl.move_joint(YAW, yaw[f % len(yaw)], out)
+        if k == 1:
+            return  # a constant pose: nothing more to do until the next resync
+        wait = ((f + 1) / k - u) * period
+        out.append((TIMER, key, wait if wait > 1e-6 else 1e-6))
