@@ -3,6 +3,7 @@
 from ..core.params import LinkParams
 from ..core.ports import B, index
 from ..model import Configuration, configuration, parse_link
+from ..rules import default_rules
 from .world import World
 
 
@@ -12,11 +13,24 @@ def link_ports(link):
     return (link[0], index(link[1]), link[2], B)
 
 
-def make_world(robot, params=None, seed=0, observer=None, **kw):
-    """A world hosting one controller per module of `robot` (a Configuration or a spec)."""
+def make_world(robot, params=None, seed=0, observer=None, rules=None, **kw):
+    """A world hosting one controller per module of `robot` (a Configuration or a spec).
+
+    rules: a RuleTable; default: the package's default decision rules.
+    """
     cfg = robot if isinstance(robot, Configuration) else configuration(robot)
     links = (link_ports(link) for link in cfg.iter_links())
-    return World(cfg.modules, links, params or LinkParams(), seed=seed, observer=observer, **kw)
+    if rules is None:
+        rules = default_rules()
+    return World(
+        cfg.modules,
+        links,
+        params or LinkParams(),
+        seed=seed,
+        observer=observer,
+        rules=rules,
+        **kw,
+    )
 
 
 def schedule(world, t, what, arg):

@@ -45,9 +45,11 @@ _JOINT, _DOCK, _UNDOCK = A.JOINT, A.DOCK, A.UNDOCK
 
 
 class World:
-    def __init__(self, modules, links, params, seed=0, observer=None, boot_spread=None):
-        """`links` are (male module, male connector, female module, female connector)."""
+    def __init__(self, modules, links, params, seed=0, observer=None, boot_spread=None, rules=None):
+        """`links` are (male module, male connector, female module, female connector);
+        `rules` is the decision-rule table every module holds (core.rules.RuleTable)."""
         self.p = params
+        self.rules = rules
         self.seed = seed
         self.engine = Engine()
         self.obs = observer if observer is not None else Observer()
@@ -85,7 +87,7 @@ class World:
         i = len(self.names)
         self.names.append(name)
         self.index[name] = i
-        self.ctl.append(Controller(derive_seed(self.seed, i), self.p))
+        self.ctl.append(Controller(derive_seed(self.seed, i), self.p, self.rules))
         drift = self.p.drift_ppm * 1e-6
         self.rate.append(1.0 + self.rng.uniform(-drift, drift))
         self.peer.extend((-1, -1, -1, -1))

@@ -1,0 +1,86 @@
+"""Rule files: a user's file adds a gait for a new shape; broken files are refused."""
+
+import pytest
+
+from conro.core.joints import YAW
+from conro.model import configuration
+from conro.rules import RulesError, default_rules, load_rules
+
+from gaitutil import trajectories, walk
+
+ELL = {"modules": ["a", "b"], "links": ["a.l-b.b"]}  # a module on another's side: hold
+
+USER = """
+gaits: [side-wiggle]
+behaviours:
+  wiggle: {period: 1.0, pitch: [0], yaw: [20, -20]}
+shapes:
+  - {modules: 2, lateral: 1, gait: side-wiggle}
+rules:
+  - {task: move, gait: side-wiggle, behaviour: wiggle}
+"""
+
+
+def test_without_a_user_rule_the_new_shape_holds():
+    world = walk(ELL, seconds=4.0)
+    assert {default_rules().gaits[world.controller(n).neg.gait] for n in "ab"} == {"hold"}
+    assert all(world.controller(n).yaw == 127 for n in "ab")
+
+
+def test_a_user_rule_file_adds_a_gait_for_a_new_shape(tmp_path):
+    path = tmp_path / "my-gaits.yaml"
+    path.write_text(USER)
+    rules = load_rules(path)
+    world = walk(ELL, seconds=4.0, rules=rules)
+    assert {rules.gaits[world.controller(n).neg.gait] for n in "ab"} == {"side-wiggle"}
+    yaws = {s for _, s in trajectories(world)["a"][YAW]}
+    assert len(yaws) == 2 and 127 not in yaws
+    # the defaults still hold for the shapes they know
+    world = walk("snake:3", seconds=2.0, rules=rules)
+    assert rules.gaits[world.controller("m1").neg.gait] == "caterpillar"
+
+
+def test_user_rules_come_before_the_defaults():
+    rules = load_rules(text="rules:\n  - {task: move, gait: caterpillar, behaviour: hold}\n")
+    world = walk("snake:4", seconds=4.0, rules=rules)
+    assert all((c.pitch, c.yaw) == (127, 127) for c in world.ctl)
+
+
+BROKEN = [
+    ("rules: [{behaviour: nosuch}]", "rules[0]: unknown behaviour 'nosuch'"),
+    ("rules: [{gait: flying, behaviour: hold}]", "rules[0]: unknown gait 'flying'"),
+    ("rules: [{role: wing, behaviour: hold}]", "rules[0]: unknown role 'wing'"),
+    ("rules: [{task: dance, behaviour: hold}]", "rules[0]: unknown task 'dance'"),
+    ("rules: [{side: up, behaviour: hold}]", "rules[0]: unknown side 'up'"),
+    ("rules: [{behaviour: hold, colour: red}]", "rules.0.colour"),
+    ("behaviours: {b: {period: 1, pitch: [90], yaw: [0]}}", "behaviours.b.pitch"),
+    ("behaviours: {b: {period: 0, pitch: [0], yaw: [0]}}", "behaviours.b.period"),
+    ("shapes: [{modules: 2, gait: nosuch}]", "shapes[0]: unknown gait 'nosuch'"),
+    ("rules: [{behaviour: hold, seg: [1, 2, 3]}]", "rules[0]: seg"),
+    ("rules: {behaviour: hold}", "rules"),
+    ("- just a list", "a rule file is a mapping"),
+    ("rules: [", "not valid YAML"),
+]
+
+
+@pytest.mark.parametrize("text,message", BROKEN, ids=[m for _, m in BROKEN])
+def test_a_broken_rule_file_is_refused_naming_the_rule(tmp_path, text, message):
+    path = tmp_path / "bad.yaml"
+    path.write_text(text)
+    with pytest.raises(RulesError) as err:
+        load_rules(path)
+    assert str(path) in str(err.value)
+    assert message in str(err.value)
+
+
+def test_a_missing_rule_file_is_refused():
+    with pytest.raises(RulesError, match="cannot read"):
+        load_rules("/nonexistent/rules.yaml")
+
+
+def test_the_default_rules_cover_every_gait():
+    rules = default_rules()
+    used = {r[1] for r in rules.rules}
+    for code in range(1, 7):
+        assert code in used, rules.gaits[code]
+    assert configuration("quadruped")  # and load without error
