@@ -58,7 +58,7 @@ def _compile(files):
             if g not in gaits:
                 gaits.append(g)
     behaviours, names = [], {}
-    for where, f in reversed(files):  # a user behaviour replaces a default of that name
+    for _, f in reversed(files):  # a user behaviour replaces a default of that name
         for name, b in f.behaviours.items():
             entry = (
                 name,
