@@ -25,8 +25,8 @@ test: $(STAMP) $(MPY)
 	$(BIN)/python -m pytest
 
 lint: $(STAMP)
-	$(BIN)/ruff check src tests bench
-	$(BIN)/ruff format --check src tests bench
+	$(BIN)/ruff check src tests bench docs
+	$(BIN)/ruff format --check src tests bench docs
 
 bench: $(STAMP)
 	$(BIN)/python bench/probing.py

@@ -106,13 +106,40 @@ def one(shape, n, k, seed=1):
     }
 
 
+def walking(shape, n, seconds=60.0, seed=1):
+    """Messages while walking: (behaviour-selection messages, SYNC per module per minute)."""
+    from conro.core.messages import K_ECHO, K_EXPLORE, K_START, K_SYNC
+    from conro.core.tasks import make_task
+    from conro.model import configuration
+    from conro.model.random_shapes import random_tree
+    from conro.sim.build import make_world
+    from conro.sim.observer import Observer
+
+    cfg = {"snake": lambda: configuration(f"snake:{n}"), "tree": lambda: random_tree(n, seed)}.get(
+        shape, lambda: configuration(shape)
+    )()
+    world = make_world(cfg, seed=seed, observer=Observer(notes=()))
+    world.run(2.0)
+    world.schedule(2.0, "task", (cfg.modules[0], make_task("move")))
+    world.run(2.0 + seconds)
+    kinds = world.frames_by_kind
+    negotiation = sum(kinds.get(k, 0) for k in (K_EXPLORE, K_ECHO, K_START))
+    n = len(cfg.modules)
+    # Selection rides on START: whatever exceeds the 3(N-1) of a tree would be its cost.
+    return negotiation - 3 * (n - 1), kinds.get(K_SYNC, 0) / n * 60.0 / seconds
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--sizes", type=int, nargs="+", default=[10, 100, 1000, 10000, 100000])
     ap.add_argument("--shapes", nargs="+", default=["tree", "snake", "hexapod"])
     ap.add_argument("--million", action="store_true", help="also a random tree of 1,000,000")
     ap.add_argument("--one", nargs=3, metavar=("SHAPE", "N", "K"), help=argparse.SUPPRESS)
+    ap.add_argument("--walking", action="store_true", help="only the walking-messages table")
     args = ap.parse_args()
+    if args.walking:
+        print_walking()
+        return
     if args.one:
         shape, n, k = args.one[0], int(args.one[1]), int(args.one[2])
         print(json.dumps(one(shape, n, k)))
@@ -149,6 +176,17 @@ def main():
             f"{'yes' if r['agreed'] == r['n'] else 'NO':>3}",
             flush=True,
         )
+    print_walking()
+
+
+def print_walking():
+    print()
+    print("60 s of walking after the negotiation (default rules, 100 ppm drift)")
+    print(f"{'shape':<10} {'N':>6} {'selection msgs':>15} {'SYNC / module / min':>20}")
+    for shape, n in (("snake", 10), ("snake", 100), ("tree", 1000), ("hexapod", 9)):
+        extra, sync = walking(shape, n)
+        size = 9 if shape == "hexapod" else n
+        print(f"{shape:<10} {size:>6} {extra:>15} {sync:>20.2f}", flush=True)
 
 
 if __name__ == "__main__":
