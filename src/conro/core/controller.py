@@ -21,7 +21,7 @@ Every method returns a sequence of actions (possibly a shared empty tuple; never
 
 from .actions import JOINT, NOTE
 from .behaviour import SLOT_BEHAVIOUR, Runner
-from .joints import PITCH, STEP_STRAIGHT, clamp_step
+from .joints import PITCH, STEP_STRAIGHT, YAW, clamp_step
 from .link import Link
 from .messages import (
     K_ECHO,
@@ -95,8 +95,11 @@ class Controller:
         return self._tick(now)
 
     def on_timer(self, now, key):
-        if key == self.prober.tick_key:
-            return self._tick(now)
+        pr = self.prober
+        if key == pr.tick_key:  # the probing tick, the most frequent event of all
+            link = self.link
+            seen, acts = pr.tick(now, 0 if link is None else link.busy_mask())
+            return acts if seen == pr.topo else self._tick_changed(now, seen, acts)
         slot = key & 7
         if slot >= 4:
             out = self._out = []
@@ -163,9 +166,12 @@ class Controller:
         pr = self.prober
         link = self.link
         seen, acts = pr.tick(now, 0 if link is None else link.busy_mask())
+        return acts if seen == pr.topo else self._tick_changed(now, seen, acts)
+
+    def _tick_changed(self, now, seen, acts):
+        """CheckTopology saw something new: suspect the silent, take in the new."""
+        pr = self.prober
         topo = pr.topo
-        if seen == topo:
-            return acts
         out = self._out = list(acts)
         # Silent connectors stay active until a handshake settles it (link_absent).
         silent = topo & ~seen & ~pr.suspect
@@ -270,13 +276,21 @@ class Controller:
         """The component agreed: select this module's behaviour and run it in step."""
         choice = self.rules.select(neg.task, neg.gait, neg.role, neg.axial, neg.total)
         runner = self.runner
-        if runner is None:
-            runner = self.runner = Runner(self)
-        if choice is None:
+        if runner is not None:
             runner.stop()
+        if choice is None:
             return
         index, phase = choice
-        runner.run(now, index, self.rules.behaviours[index], phase, neg.ref + neg.lead, out)
+        behaviour = self.rules.behaviours[index]
+        if len(behaviour[2]) == 1 and len(behaviour[3]) == 1:
+            # A constant pose needs no cycle: take it and be done (no runner, no timer).
+            out.append((NOTE, "behaviour", (index, phase)))
+            self.move_joint(PITCH, behaviour[2][0], out)
+            self.move_joint(YAW, behaviour[3][0], out)
+            return
+        if runner is None:
+            runner = self.runner = Runner(self)
+        runner.run(now, index, behaviour, phase, neg.ref + neg.lead, out)
 
     def behaviour_resync(self, now, start, out):
         if self.runner is not None:

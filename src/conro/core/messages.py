@@ -7,11 +7,16 @@ its current tree.  `info` is the sender's connector on the link (bits 0-1) and w
 sender is a spine module (bit 2).
 
     EXPLORE  task B | prio H | epoch I | ticket I | info B                         12 bytes
-    ECHO     prio H | epoch I | ticket I | info B | count I | ends I | height I
-             | lateral I | spines I | pieces I | flags B | role B | side B | seg H  40 bytes
+    ECHO     prio H | epoch I | ticket I | info B | count I | ends I | height H
+             | lateral H | spines B | pieces B | flags B | role B | side B | seg H  30 bytes
     START    task B | prio H | epoch I | ticket I | info B | total I | depth I | gait B
-             | role B | side B | seg H | index h | axial i | lead f | age d        43 bytes
-    SYNC     prio H | epoch I | ticket I | age d                                   18 bytes
+             | role B | side B | seg H | index h | axial i | lead f | age f        39 bytes
+    SYNC     prio H | epoch I | ticket I | age f                                   14 bytes
+
+Counts that only need to be compared with small numbers saturate instead of overflowing:
+height (it only sets the start lead, itself capped) and lateral at 65535, spines and pieces
+at 255 (the verdict asks for 1, 2, 3 or more spine modules and exactly one piece).  Ages are
+32-bit floats: a tenth of a millisecond after a quarter of an hour.
 
 ECHO: counts over the sender's subtree (modules, active connector ends, height, lateral
 links, spine modules, spine pieces); flags bit 0: a module with exactly one lateral link,
@@ -28,17 +33,18 @@ K_EXPLORE = 3
 K_ECHO = 4
 K_START = 5
 K_SYNC = 6
-STAMPED = (K_START, K_SYNC)  # their last 8 bytes are the age, written as the frame leaves
+STAMPED = (K_START, K_SYNC)  # their last 4 bytes are the age, written as the frame leaves
 
 F_HALF = 1
 F_SPINE = 2
 
 _OFF = 32768
 _EXPLORE = ">BHIIB"
-_ECHO = ">HIIBIIIIIIBBBH"
-_START = ">BHIIBIIBBBHhifd"
-_SYNC = ">HIId"
-_AGE = ">d"
+_ECHO = ">HIIBIIHHBBBBBH"
+_START = ">BHIIBIIBBBHhiff"
+_SYNC = ">HIIf"
+_AGE = ">f"
+_AGE_SIZE = 4
 EXPLORE_SIZE = struct.calcsize(_EXPLORE)
 ECHO_SIZE = struct.calcsize(_ECHO)
 START_SIZE = struct.calcsize(_START)
@@ -59,6 +65,10 @@ def decode_explore(b):
 
 def encode_echo(key, info, counts, flags, role):
     count, ends, height, lateral, spines, pieces = counts
+    height = height if height < 65535 else 65535
+    lateral = lateral if lateral < 65535 else 65535
+    spines = spines if spines < 255 else 255
+    pieces = pieces if pieces < 255 else 255
     return struct.pack(
         _ECHO,
         key[0] + _OFF,
@@ -140,4 +150,4 @@ def decode_sync(b):
 
 def stamp(payload, age):
     """The payload of a START or SYNC with its age field set."""
-    return payload[:-8] + struct.pack(_AGE, age)
+    return payload[:-_AGE_SIZE] + struct.pack(_AGE, age)

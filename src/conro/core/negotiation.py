@@ -112,9 +112,9 @@ class Negotiation:
         # per connector: the neighbour's connector (bits 0-1), whether it is a spine
         # module (bit 2), known at all (bit 3)
         self.remote = bytearray(4)
-        # counts over our subtree: modules, connector ends, height, lateral links, spine
-        # modules, spine pieces (shape.py)
-        self.acc = [0, 0, 0, 0, 0, 0]
+        # counts over our subtree while we wait for it: modules, connector ends, height,
+        # lateral links, spine modules, spine pieces (shape.py)
+        self.acc = None
         self.flags = 0
         self.found = None  # our role seen from a subtree that holds the spine, if any
         self.state = IDLE
@@ -161,9 +161,7 @@ class Negotiation:
         self.waiting = mine
         self.sent = mine
         self.children = 0
-        acc = self.acc
-        for i in range(6):
-            acc[i] = 0
+        self.acc = [0, 0, 0, 0, 0, 0]
         self.flags = 0
         self.found = None
         self.state = ACTIVE
@@ -265,6 +263,7 @@ class Negotiation:
             self.flags |= F_HALF
         if spine:
             self.found = (ROLE_SPINE, 0, 0, 0)
+        self.acc = None  # reported: the counts are no longer needed
         if self.parent >= 0:
             self.state = ECHOED
             flags = self.flags | (F_SPINE if self.found is not None else 0)
