@@ -33,6 +33,15 @@ def test_every_shape_gets_the_gait_spec_fixes(shape):
     assert gaits_of(world, cfg.modules) == {classify(cfg, cfg.modules)}
 
 
+@settings(max_examples=30, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(kind=st.sampled_from(["snake", "loop"]), n=st.integers(2, 40), seed=st.integers(0, 999))
+def test_random_chains_and_loops_get_caterpillar_and_rolling(kind, n, seed):
+    cfg = configuration(f"{kind}:{n}")
+    initiator = random.Random(seed).choice(cfg.modules)
+    world = walk(cfg, seconds=0.5 + 0.15 * n, seed=seed, initiator=initiator)
+    assert gaits_of(world, cfg.modules) == {"caterpillar" if kind == "snake" else "rolling"}
+
+
 def spines_with_legs():
     s = st.integers(1, 5)
     return s.flatmap(
