@@ -38,7 +38,8 @@ class Runner:
         self.phase = phase
         self.start = start
         self.frame = -1
-        out.append((NOTE, "behaviour", (index, phase)))
+        wait = start - now
+        out.append((NOTE, "behaviour", (index, phase, wait if wait > 0 else 0.0)))
         self._step(now, out)
 
     def stop(self):

@@ -284,7 +284,7 @@ class Controller:
         behaviour = self.rules.behaviours[index]
         if len(behaviour[2]) == 1 and len(behaviour[3]) == 1:
             # A constant pose needs no cycle: take it and be done (no runner, no timer).
-            out.append((NOTE, "behaviour", (index, phase)))
+            out.append((NOTE, "behaviour", (index, phase, 0.0)))
             self.move_joint(PITCH, behaviour[2][0], out)
             self.move_joint(YAW, behaviour[3][0], out)
             return

@@ -17,8 +17,8 @@ MAX_FRAME = 48  # bytes; the receiver's data timeout allows for a frame this lon
 K_PING = 1  # probing by communication: an empty message that proves the link
 K_APP = 2  # opaque payload handed up to whoever asked the link layer to send it
 
-# 3, 4, 5: negotiation (messages.py)
-KIND_NAMES = {K_PING: "ping", K_APP: "app", 3: "explore", 4: "echo", 5: "start"}
+# 3..6: negotiation and synchronisation (messages.py)
+KIND_NAMES = {K_PING: "ping", K_APP: "app", 3: "explore", 4: "echo", 5: "start", 6: "sync"}
 
 
 def _crc8_table():

@@ -31,6 +31,7 @@ class Observer:
         self.records = []  # (t, module number or -1 for the world, what, detail)
         self.last = {}
         self.counts = {}
+        self.started = {}  # module number -> (time its behaviour starts, behaviour index)
         self.names = None
 
     def bind(self, world):
@@ -38,6 +39,8 @@ class Observer:
 
     # -- from the world ------------------------------------------------------------------
     def note(self, t, i, what, detail):
+        if what == "behaviour":
+            self.started[i] = (t + detail[2], detail[0])
         self.last[what] = t
         self.counts[what] = self.counts.get(what, 0) + 1
         if self.keep is None or what in self.keep:

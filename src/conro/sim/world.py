@@ -38,6 +38,7 @@ EV_BOOT = 3
 EV_WORLD = 4  # a topology or loss event from the scenario
 
 _HOST_SEED_SALT = 0x5EED
+_TOPOLOGY = ("attach", "detach", "add", "remove", "fail")
 
 # Action codes as module globals: the dispatch in _do is the host's hottest code.
 _TIMER, _LINE, _PROBE, _SEND, _NOTE = A.TIMER, A.LINE, A.PROBE, A.SEND, A.NOTE
@@ -66,6 +67,8 @@ class World:
         self.obs.bind(self)
         self.frames_sent = 0
         self.frames_by_kind = {}  # message kind -> frames sent (repeats included)
+        self.sent_by = array("q")  # frames sent by each module (repeats included)
+        self.before_change = None  # called as f(world, t) before a topology event
         self.frames_lost = 0
         self.pulses_lost = 0
         self._edges = deque()  # handshake edges of this instant, not yet delivered
@@ -94,6 +97,7 @@ class World:
         self.out_level.extend(b"\0\0\0\0")
         self.alive.append(1)
         self.present.append(1)
+        self.sent_by.append(0)
         self.engine.at(t + self.rng.uniform(0.0, self.boot_spread), EV_BOOT, i)
         return i
 
@@ -151,11 +155,17 @@ class World:
     # -- scenario events ------------------------------------------------------------------
     def schedule(self, t, what, arg):
         """what: attach/detach (male mod, c, female mod, c), add (name, [links]), remove,
-        fail (name), loss (p), task (name, task), send (name, c, payload)."""
+        fail (name), loss (p), task (name, task), send (name, c, payload), or call (a
+        function f(world, t), for observers that look at a given moment)."""
         self.engine.at(t, EV_WORLD, -1, what, arg)
 
     def _apply(self, t, what, arg):
         obs = self.obs
+        if what in _TOPOLOGY and self.before_change is not None:
+            self.before_change(self, t)
+        if what == "call":
+            arg(self, t)
+            return
         if what == "attach":
             self._attach(*arg)
         elif what == "detach":
@@ -226,6 +236,7 @@ class World:
 
     def _send(self, i, t, c, frame):
         self.frames_sent += 1
+        self.sent_by[i] += 1
         kind = frame[0] >> 2
         self.frames_by_kind[kind] = self.frames_by_kind.get(kind, 0) + 1
         start = t + self.p.t3 / self.rate[i]  # the sender's preparation time, then data

@@ -1,0 +1,98 @@
+"""The observer's account of a run: epochs, components, what each agreed and did.
+
+An epoch is the interval between two topology changes (or the start and the end of the
+run).  Its components are those of the graph of live modules and present links; for each:
+the agreed task and gait (None unless every module holds the same finished tree), each
+module's behaviour, when the last of them started in step, and the frames its modules sent
+during the epoch.  Only the observer has this global view; the controllers never do.
+"""
+
+from ..core.negotiation import DONE
+from ..core.tasks import task_name
+
+
+def components(world):
+    """Sorted lists of names of the connected components of live modules."""
+    alive, present, peer, names = world.alive, world.present, world.peer, world.names
+    seen = set()
+    out = []
+    for i in range(len(names)):
+        if i in seen or not (alive[i] and present[i]):
+            continue
+        stack, comp = [i], []
+        seen.add(i)
+        while stack:
+            j = stack.pop()
+            comp.append(j)
+            for c in range(4):
+                q = peer[j * 4 + c]
+                if q >= 0:
+                    k = q >> 2
+                    if k not in seen and alive[k] and present[k]:
+                        seen.add(k)
+                        stack.append(k)
+        out.append(sorted(comp, key=lambda k: names[k]))
+    out.sort(key=lambda comp: [names[k] for k in comp])
+    return out
+
+
+def describe(world, comp, rules):
+    """What the component agreed on and does now: a dict of the result file's fields."""
+    names = world.names
+    negs = [world.ctl[i].neg for i in comp]
+    agreed = (
+        all(n is not None and n.state == DONE for n in negs) and len({n.key for n in negs}) == 1
+    )
+    entry = {
+        "modules": [names[i] for i in comp],
+        "task": None,
+        "gait": None,
+        "behaviors": {},
+        "converged_at": None,
+    }
+    if not agreed:
+        return entry
+    entry["task"] = task_name(negs[0].task)
+    entry["gait"] = rules.gaits[negs[0].gait]
+    started = world.obs.started
+    last = None
+    for i in comp:
+        t, index = started.get(i, (None, None))
+        entry["behaviors"][names[i]] = rules.behaviours[index][0] if index is not None else None
+        if t is not None:
+            last = t if last is None or t > last else last
+    if all(v is not None for v in entry["behaviors"].values()):
+        entry["converged_at"] = round(last, 6)
+    return entry
+
+
+class EpochLog:
+    """Closes an epoch before every topology change and at the end of the run."""
+
+    def __init__(self, world, rules):
+        self.world = world
+        self.rules = rules
+        self.epochs = []
+        self.start = 0.0
+        self.sent_at_start = list(world.sent_by)
+        world.before_change = self._close
+
+    def _close(self, world, t, final=False):
+        if t <= self.start and not (final and not self.epochs):
+            return  # several changes at one instant make one boundary
+        comps = []
+        for comp in components(world):
+            entry = describe(world, comp, self.rules)
+            before = self.sent_at_start
+            entry["messages"] = sum(
+                world.sent_by[i] - (before[i] if i < len(before) else 0) for i in comp
+            )
+            entry["displacement_m"] = None
+            comps.append(entry)
+        self.epochs.append({"start": round(self.start, 6), "end": round(t, 6), "components": comps})
+        self.start = t
+        self.sent_at_start = list(world.sent_by)
+
+    def finish(self, t):
+        self._close(self.world, t, final=True)
+        return self.epochs

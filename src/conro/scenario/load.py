@@ -1,0 +1,155 @@
+"""Read a scenario (a path, a YAML string or a dict) and check everything before a run.
+
+The pydantic models refuse unknown keys and wrong types; then the events are replayed, in
+time order, on the configuration, so that a link that breaks the rules or an event on a
+module that does not exist at that time is refused too.  Every refusal is one
+ScenarioError naming the file, the key path and the reason.
+"""
+
+from pathlib import Path
+
+import yaml
+from pydantic import ValidationError
+
+from ..core.params import LinkParams
+from ..core.tasks import make_task
+from ..model import ConfigurationError, configuration, parse_link
+from ..rules import RulesError, default_rules, load_rules
+from .errors import ScenarioError
+from .schema import Scenario
+
+
+class Loaded:
+    """A checked scenario, ready to run."""
+
+    def __init__(self, where, base, model, robot, params, rules, events):
+        self.where = where  # the file (or "<scenario>") for messages
+        self.base = base  # the folder relative paths are taken from
+        self.model = model
+        self.robot = robot  # the initial Configuration
+        self.params = params
+        self.rules = rules
+        self.events = events  # [(at, index, kind, value)] in time order
+
+
+def _key_path(loc):
+    out = ""
+    for part in loc:
+        out += f"[{part}]" if isinstance(part, int) else (f".{part}" if out else str(part))
+    return out
+
+
+def _source(source):
+    """(where, base folder, data) from a path, a YAML string or a dict."""
+    if isinstance(source, dict):
+        return "<scenario>", Path.cwd(), source
+    if isinstance(source, Path) or (isinstance(source, str) and "\n" not in source):
+        path = Path(source)
+        try:
+            text = path.read_text(encoding="utf-8")
+        except OSError as e:
+            raise ScenarioError(str(path), "", f"cannot read the scenario: {e.strerror}") from None
+        where, base = str(path), path.parent
+    elif isinstance(source, str):
+        text, where, base = source, "<scenario>", Path.cwd()
+    else:
+        raise ScenarioError("<scenario>", "", "a scenario is a path, a YAML text or a dict")
+    try:
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as e:
+        raise ScenarioError(where, "", f"not valid YAML: {e}") from None
+    if not isinstance(data, dict):
+        raise ScenarioError(where, "", "a scenario is a mapping (name:, robot:, until:, ...)")
+    return where, base, data
+
+
+def load_scenario(source):
+    where, base, data = _source(source)
+    try:
+        model = Scenario.model_validate(data)
+    except ValidationError as e:
+        err = e.errors()[0]
+        loc = [p for p in err["loc"] if p not in ("str", "Robot")]  # union branch names
+        msg = err["msg"].removeprefix("Value error, ")
+        raise ScenarioError(where, _key_path(loc), msg) from None
+    spec = model.robot if isinstance(model.robot, str) else model.robot.model_dump()
+    try:
+        robot = configuration(spec)
+    except ConfigurationError as e:
+        raise ScenarioError(where, "robot", str(e)) from None
+    given = {k: v for k, v in model.link.model_dump().items() if v is not None}
+    try:
+        params = LinkParams(**given)
+    except ValueError as e:
+        raise ScenarioError(where, "link", str(e)) from None
+    rules = default_rules()
+    if model.rules is not None:
+        path = Path(model.rules)
+        try:
+            rules = load_rules(path if path.is_absolute() else base / path)
+        except RulesError as e:
+            raise ScenarioError(where, "rules", str(e)) from None
+    events = _replay(where, model, robot, rules)
+    for i, ex in enumerate(model.expect):
+        if ex.at > model.until:
+            raise ScenarioError(where, f"expect[{i}].at", f"{ex.at} is after until {model.until}")
+        if ex.gait is not None and ex.gait not in rules.gaits:
+            raise ScenarioError(where, f"expect[{i}].gait", f"unknown gait {ex.gait!r}")
+    return Loaded(where, base, model, robot, params, rules, events)
+
+
+def _replay(where, model, robot, rules):
+    """Check each event against the configuration of its time; returns them in order."""
+    order = sorted(range(len(model.events)), key=lambda i: model.events[i].at)
+    cfg = robot
+    failed = set()
+    out = []
+    for i in order:
+        ev = model.events[i]
+        kind = ev.kind
+        key = f"events[{i}].{kind}"
+        value = getattr(ev, kind)
+        if ev.at > model.until:
+            raise ScenarioError(where, f"events[{i}].at", f"{ev.at} is after until {model.until}")
+
+        def alive(name, key=key):
+            if name not in cfg:
+                raise ScenarioError(where, key, f"no module {name!r} at time {ev.at}")
+            if name in failed:
+                raise ScenarioError(where, key, f"module {name!r} has failed by time {ev.at}")
+
+        try:
+            if kind == "task":
+                alive(value.module, key + ".module")
+                task = make_task(value.name, value.priority)
+                out.append((ev.at, i, kind, (value.module, task, value)))
+                continue
+            if kind == "detach":
+                link = parse_link(value)
+                if not cfg.has_link(link):
+                    raise ScenarioError(where, key, f"no link {value!r} at time {ev.at}")
+                cfg = cfg.without_link(link)
+            elif kind == "attach":
+                link = parse_link(value)
+                for name in (link[0], link[2]):
+                    alive(name)
+                cfg = cfg.with_link(link)
+            elif kind == "remove":
+                alive(value)
+                cfg = cfg.without_module(value)
+                failed.discard(value)
+            elif kind == "add":
+                if value.module in cfg:
+                    raise ScenarioError(where, key + ".module", f"module {value.module!r} exists")
+                for text in value.links:
+                    for name in parse_link(text).modules:
+                        if name != value.module:
+                            alive(name, key + ".links")
+                cfg = cfg.with_module(value.module, value.links)
+            elif kind == "fail":
+                alive(value)
+                failed.add(value)
+        except ConfigurationError as e:
+            raise ScenarioError(where, key, str(e)) from None
+        out.append((ev.at, i, kind, value))
+    return out

@@ -1,0 +1,122 @@
+"""Run a checked scenario in the simulator and gather the result file (SPEC section 9)."""
+
+import json
+
+from ..core.wire import kind_name
+from ..sim.build import link_ports
+from ..sim.observer import Observer
+from ..sim.world import World
+from .epochs import EpochLog, components, describe
+from .errors import ScenarioError
+from .load import load_scenario
+
+STEPS = 200  # progress reports per run
+
+
+class Result:
+    def __init__(self, loaded, world, epochs, checks):
+        self.loaded = loaded
+        self.world = world
+        self.epochs = epochs
+        self.checks = checks
+
+    @property
+    def ok(self):
+        return all(c["ok"] for c in self.checks)
+
+    def to_dict(self):
+        m = self.loaded.model
+        kinds = self.world.frames_by_kind
+        return {
+            "scenario": m.name,
+            "seed": m.seed,
+            "until": m.until,
+            "messages": {
+                "total": sum(kinds.values()),
+                "by_kind": {kind_name(k): kinds[k] for k in sorted(kinds)},
+            },
+            "epochs": self.epochs,
+            "expect": self.checks,
+        }
+
+    def to_json(self):
+        return json.dumps(self.to_dict(), indent=2) + "\n"
+
+
+def _schedule(world, loaded):
+    for at, _, kind, value in loaded.events:
+        if kind == "task":
+            module, task, _spec = value
+            world.schedule(at, "task", (module, task))
+        elif kind in ("attach", "detach"):
+            world.schedule(at, kind, link_ports(value))
+        elif kind == "add":
+            world.schedule(at, "add", (value.module, [link_ports(x) for x in value.links]))
+        else:  # remove, fail: a module name; loss: a probability
+            world.schedule(at, kind, value)
+
+
+def _expectations(world, loaded, checks):
+    rules = loaded.rules
+    for ex in loaded.model.expect:
+        entry = {"at": ex.at, "component": list(ex.component)}
+        if ex.gait is not None:
+            entry["gait"] = ex.gait
+        if ex.task is not None:
+            entry["task"] = ex.task
+        entry["ok"] = False
+        checks.append(entry)
+
+        def look(w, t, ex=ex, entry=entry):
+            wanted = sorted(ex.component)
+            for comp in components(w):
+                if [w.names[i] for i in comp] == wanted:
+                    got = describe(w, comp, rules)
+                    entry["ok"] = (ex.gait is None or got["gait"] == ex.gait) and (
+                        ex.task is None or got["task"] == ex.task
+                    )
+                    entry["seen"] = {"gait": got["gait"], "task": got["task"]}
+                    return
+            entry["seen"] = {"component": "no such component"}
+
+        world.schedule(ex.at, "call", look)
+
+
+def run_scenario(source, trace=False, progress=None):
+    """Run a scenario (a path, a YAML string or a dict); returns its Result.
+
+    Raises ScenarioError before anything runs if the scenario is not valid.
+    progress: called as progress(simulated time) while the run goes on.
+    """
+    loaded = load_scenario(source)
+    if loaded.model.physics:
+        raise ScenarioError(
+            loaded.where, "physics", "the MuJoCo backend is not part of this version yet"
+        )
+    robot = loaded.robot
+    world = World(
+        robot.modules,
+        (link_ports(link) for link in robot.iter_links()),
+        loaded.params,
+        seed=loaded.model.seed,
+        observer=Observer(frames=trace, notes=None if trace else _KEPT),
+        rules=loaded.rules,
+    )
+    log = EpochLog(world, loaded.rules)
+    _schedule(world, loaded)
+    checks = []
+    _expectations(world, loaded, checks)
+    until = loaded.model.until
+    for k in range(1, STEPS + 1):
+        world.run(until * k / STEPS)
+        if progress is not None:
+            progress(world.engine.now)
+    for c in checks:
+        c.pop("seen", None) if c["ok"] else None
+    return Result(loaded, world, log.finish(until), checks)
+
+
+# Without --trace, keep only the notes a reader of the result wants to look up.
+_KEPT = ("task", "terminated", "topology", "absent", "gave_up", "outranked")
+
+__all__ = ["Result", "run_scenario"]

@@ -1,0 +1,109 @@
+"""The scenario file's schema (SPEC section 5), as pydantic models.
+
+Unknown keys and wrong types are refused by the models; what needs the robot (a link that
+breaks the rules, an event on a module that does not exist at that time) is checked by
+load.py, which replays the events on the configuration.
+"""
+
+from typing import Literal
+
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+from ..core.tasks import PRIORITY_MAX, PRIORITY_MIN
+
+
+class Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", strict=True)
+
+
+class Link(Strict):
+    baud: float | None = Field(default=None, gt=0)
+    t1: float | None = Field(default=None, gt=0)
+    t2: float | None = Field(default=None, gt=0)
+    t3: float | None = Field(default=None, ge=0)
+    probe_period: float | None = Field(default=None, gt=0)
+    loss: float | None = Field(default=None, ge=0, lt=1)
+    drift_ppm: float | None = Field(default=None, ge=0, le=10000)
+
+
+class Robot(Strict):
+    modules: list[str]
+    links: list[str] = []
+
+
+class Step(Strict):
+    """One step of a reconfiguration plan (docs/scenarios.md)."""
+
+    path: list[Literal["b", "l", "r", "f"]] = []
+    connector: Literal["b", "l", "r", "f"]
+    do: Literal["undock", "dock"]
+    to: dict | None = None
+
+
+class Task(Strict):
+    module: str
+    name: Literal["move", "stop", "reconfigure"]
+    priority: int = Field(default=0, ge=PRIORITY_MIN, le=PRIORITY_MAX)
+    plan: list[Step] | None = None
+    then: Literal["move", "stop"] = "move"
+
+    @model_validator(mode="after")
+    def _plan_only_for_reconfigure(self):
+        if self.name == "reconfigure" and not self.plan:
+            raise ValueError("a reconfigure task needs a plan")
+        if self.name != "reconfigure" and self.plan is not None:
+            raise ValueError("only a reconfigure task has a plan")
+        return self
+
+
+class Add(Strict):
+    module: str
+    links: list[str] = []
+
+
+EVENT_KINDS = ("task", "detach", "attach", "remove", "add", "fail", "loss")
+
+
+class Event(Strict):
+    at: float = Field(ge=0)
+    task: Task | None = None
+    detach: str | None = None
+    attach: str | None = None
+    remove: str | None = None
+    add: Add | None = None
+    fail: str | None = None
+    loss: float | None = Field(default=None, ge=0, lt=1)
+
+    @model_validator(mode="after")
+    def _exactly_one(self):
+        given = [k for k in EVENT_KINDS if getattr(self, k) is not None]
+        if len(given) != 1:
+            raise ValueError(
+                "an event has `at` and exactly one of "
+                + ", ".join(EVENT_KINDS)
+                + (f" (this one has {', '.join(given)})" if given else "")
+            )
+        return self
+
+    @property
+    def kind(self):
+        return next(k for k in EVENT_KINDS if getattr(self, k) is not None)
+
+
+class Expect(Strict):
+    at: float = Field(ge=0)
+    component: list[str] = Field(min_length=1)
+    gait: str | None = None
+    task: str | None = None
+
+
+class Scenario(Strict):
+    name: str = Field(min_length=1)
+    seed: int = Field(default=0, ge=0)
+    robot: str | Robot
+    link: Link = Link()
+    physics: bool = False
+    rules: str | None = None
+    until: float = Field(gt=0)
+    events: list[Event] = []
+    expect: list[Expect] = []
