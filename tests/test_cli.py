@@ -1,12 +1,10 @@
 """The conro command line: --help, shapes, demo, and exit code 2 on bad input."""
 
-import json
 import subprocess
 import sys
 
 import pytest
 
-from conro.cli import demo
 from conro.cli.main import main
 
 
@@ -52,23 +50,6 @@ def test_bad_shape_exits_2_with_one_message(capsys):
 def test_unknown_command_exits_2(capsys):
     assert main(["fly"]) == 2
     assert "fly" in capsys.readouterr().err
-
-
-def test_demo_writes_into_its_directory(tmp_path, monkeypatch, capsys):
-    monkeypatch.chdir(tmp_path)
-    monkeypatch.setattr(demo, "_simulator_demo", lambda: None)  # keep this test fast
-    assert main(["demo"]) == 0
-    out = capsys.readouterr().out
-    assert "s1.f-s2.b" in out and "not available" in out
-    saved = json.loads((tmp_path / "conro-demo" / "configuration.json").read_text())
-    assert saved["modules"] == ["L1", "L2", "R1", "R2", "s1", "s2"]
-
-
-def test_demo_hands_its_directory_to_the_simulator_demo(tmp_path, monkeypatch, capsys):
-    seen = []
-    monkeypatch.setattr(demo, "_simulator_demo", lambda: seen.append)
-    assert main(["demo", "--out", str(tmp_path / "out")]) == 0
-    assert seen == [tmp_path / "out"] and (tmp_path / "out").is_dir()
 
 
 def test_demo_refuses_a_file_as_output(tmp_path, capsys):

@@ -11,6 +11,9 @@ _LAZY = {
     "configuration": "conro.model",
     "Configuration": "conro.model",
     "ConfigurationError": "conro.model",
+    "run_scenario": "conro.scenario",
+    "ScenarioError": "conro.scenario",
+    "Result": "conro.scenario",
 }
 
 __all__ = ["__version__", *_LAZY]

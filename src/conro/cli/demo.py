@@ -1,46 +1,45 @@
-"""`conro demo`: the quadruped demonstration, written into ./conro-demo/.
+"""`conro demo`: the quadruped-split experiment, with its report and pictures in ./conro-demo/.
 
-The simulator part is optional at this stage of the project: if conro.sim.demo provides
-run_probing_demo(outdir) it runs, otherwise the demo says so and only shows the robot.
+A walking quadruped is cut at its spine; each half goes on as a T-shape doing the butterfly
+stroke; the halves are joined again and walk on as one.  Written: result.json (SPEC
+section 9), trace.jsonl (every event), epoch-N.png and timeline.png.
 """
 
-import importlib
-import json
+from importlib import resources
 from pathlib import Path
 
+from rich.console import Console
+
 from conro.cli.errors import UsageError
-from conro.model import configuration
+from conro.cli.run import summary, write_atomic
+from conro.present.plots import draw_epochs, draw_timeline
+from conro.scenario import run_scenario
 
 DEFAULT_OUT = "conro-demo"
 
 
-def _simulator_demo():
-    """run_probing_demo from conro.sim.demo, or None if that module does not exist yet."""
-    try:
-        module = importlib.import_module("conro.sim.demo")
-    except ModuleNotFoundError as e:
-        # Only a missing conro.sim.demo means "not available"; a missing dependency
-        # inside it is a real error and must show.
-        if e.name in ("conro.sim", "conro.sim.demo"):
-            return None
-        raise
-    return getattr(module, "run_probing_demo", None)
+def scenario_text():
+    return (
+        resources.files("conro.data")
+        .joinpath("scenarios/quadruped-split.yaml")
+        .read_text(encoding="utf-8")
+    )
 
 
 def run(args):
     outdir = Path(args.out)
     if outdir.exists() and not outdir.is_dir():
         raise UsageError(f"output directory {str(outdir)!r} exists and is not a directory")
-    robot = configuration("quadruped")
-    print(f"quadruped: {len(robot)} modules, {robot.link_count} links")
-    print("modules: " + " ".join(robot.modules))
-    print("links:   " + " ".join(robot.links))
+    console = Console()
+    console.print("conro demo: a walking quadruped is split at its spine and joined again")
+    result = run_scenario(scenario_text(), trace=True)
+    summary(result, console)
     outdir.mkdir(parents=True, exist_ok=True)
-    (outdir / "configuration.json").write_text(json.dumps(robot.to_dict(), indent=2) + "\n")
-    demo = _simulator_demo()
-    if demo is None:
-        print("the simulator demo is not available yet (conro.sim.demo is in progress)")
-    else:
-        demo(outdir)
-    print(f"output written to {outdir}/")
-    return 0
+    write_atomic(outdir / "result.json", result.to_json())
+    write_atomic(outdir / "trace.jsonl", result.world.obs.jsonl())
+    pictures = draw_epochs(result, outdir)
+    pictures.append(draw_timeline(result, outdir / "timeline.png"))
+    console.print(
+        f"written to {outdir}/: result.json, trace.jsonl, " + ", ".join(p.name for p in pictures)
+    )
+    return 0 if result.ok else 1

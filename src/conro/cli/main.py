@@ -7,7 +7,7 @@ file only wires them to argparse and turns bad user input into exit code 2.
 import argparse
 
 from conro import __version__
-from conro.cli import demo, shapes
+from conro.cli import demo, run, schema, shapes
 from conro.cli.errors import UsageError, report
 from conro.model import ConfigurationError
 
@@ -20,6 +20,19 @@ def build_parser():
     )
     parser.add_argument("--version", action="version", version=f"conro {__version__}")
     commands = parser.add_subparsers(dest="command", metavar="COMMAND")
+
+    p = commands.add_parser("run", help="run a scenario file")
+    p.add_argument("scenario", metavar="SCENARIO.yaml")
+    p.add_argument("--out", metavar="RESULT.json", help="write the result file (JSON)")
+    p.add_argument("--check", action="store_true", help="exit 1 if an expect entry fails")
+    p.add_argument("--trace", metavar="TRACE.jsonl", help="write every event (JSON lines)")
+    p.add_argument("--plot", metavar="DIR", help="draw each epoch and a timeline (PNG)")
+    p.add_argument("--physics", action="store_true", help="run on the MuJoCo backend")
+    p.add_argument("--video", metavar="FILE", help="render a video (implies --physics)")
+    p.set_defaults(run=run.run)
+
+    p = commands.add_parser("schema", help="print the JSON schema of scenario files")
+    p.set_defaults(run=schema.run)
 
     p = commands.add_parser("shapes", help="list the shapes, or show one shape's links")
     p.add_argument("shape", nargs="?", help="a shape such as quadruped or snake:5")

@@ -17,6 +17,7 @@ from ..core.rules import ANY, RuleTable
 from ..core.shape import GAIT_NAMES, ROLE_NAMES
 from ..core.tasks import TASK_NAMES
 from .schema import RuleFile
+from .yaml_errors import yaml_problem
 
 SIDES = ("left", "right")
 _DEFAULT = "rules.yaml"
@@ -30,7 +31,7 @@ def _parse(text, where):
     try:
         data = yaml.safe_load(text)
     except yaml.YAMLError as e:
-        raise RulesError(f"{where}: not valid YAML: {e}") from None
+        raise RulesError(f"{where}: {yaml_problem(e)}") from None
     if data is None:
         data = {}
     if not isinstance(data, dict):

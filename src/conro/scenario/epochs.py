@@ -73,6 +73,7 @@ class EpochLog:
         self.world = world
         self.rules = rules
         self.epochs = []
+        self.drawings = []  # per epoch: (links present, {module: parent module}) for plots
         self.start = 0.0
         self.sent_at_start = list(world.sent_by)
         world.before_change = self._close
@@ -90,9 +91,29 @@ class EpochLog:
             entry["displacement_m"] = None
             comps.append(entry)
         self.epochs.append({"start": round(self.start, 6), "end": round(t, 6), "components": comps})
+        self.drawings.append(_drawing(world))
         self.start = t
         self.sent_at_start = list(world.sent_by)
 
     def finish(self, t):
         self._close(self.world, t, final=True)
         return self.epochs
+
+
+def _drawing(world):
+    """(links as (male, connector, female) names, {module: parent module}) right now."""
+    names, peer, present = world.names, world.peer, world.present
+    links, parents = [], {}
+    for i, name in enumerate(names):
+        if not present[i]:
+            continue
+        for c in (1, 2, 3):  # male ends: each link once
+            q = peer[i * 4 + c]
+            if q >= 0:
+                links.append((name, c, names[q >> 2]))
+        neg = world.ctl[i].neg
+        if neg is not None and neg.parent >= 0 and world.alive[i]:
+            q = peer[i * 4 + neg.parent]
+            if q >= 0:
+                parents[name] = names[q >> 2]
+    return links, parents

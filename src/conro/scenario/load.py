@@ -15,6 +15,7 @@ from ..core.params import LinkParams
 from ..core.tasks import make_task
 from ..model import ConfigurationError, configuration, parse_link
 from ..rules import RulesError, default_rules, load_rules
+from ..rules.yaml_errors import yaml_problem
 from .errors import ScenarioError
 from .schema import Scenario
 
@@ -57,7 +58,7 @@ def _source(source):
     try:
         data = yaml.safe_load(text)
     except yaml.YAMLError as e:
-        raise ScenarioError(where, "", f"not valid YAML: {e}") from None
+        raise ScenarioError(where, "", yaml_problem(e)) from None
     if not isinstance(data, dict):
         raise ScenarioError(where, "", "a scenario is a mapping (name:, robot:, until:, ...)")
     return where, base, data
@@ -98,6 +99,13 @@ def load_scenario(source):
     return Loaded(where, base, model, robot, params, rules, events)
 
 
+def _alive(where, cfg, failed, name, key, at):
+    if name not in cfg:
+        raise ScenarioError(where, key, f"no module {name!r} at time {at}")
+    if name in failed:
+        raise ScenarioError(where, key, f"module {name!r} has failed by time {at}")
+
+
 def _replay(where, model, robot, rules):
     """Check each event against the configuration of its time; returns them in order."""
     order = sorted(range(len(model.events)), key=lambda i: model.events[i].at)
@@ -112,15 +120,9 @@ def _replay(where, model, robot, rules):
         if ev.at > model.until:
             raise ScenarioError(where, f"events[{i}].at", f"{ev.at} is after until {model.until}")
 
-        def alive(name, key=key):
-            if name not in cfg:
-                raise ScenarioError(where, key, f"no module {name!r} at time {ev.at}")
-            if name in failed:
-                raise ScenarioError(where, key, f"module {name!r} has failed by time {ev.at}")
-
         try:
             if kind == "task":
-                alive(value.module, key + ".module")
+                _alive(where, cfg, failed, value.module, key + ".module", ev.at)
                 task = make_task(value.name, value.priority)
                 out.append((ev.at, i, kind, (value.module, task, value)))
                 continue
@@ -132,10 +134,10 @@ def _replay(where, model, robot, rules):
             elif kind == "attach":
                 link = parse_link(value)
                 for name in (link[0], link[2]):
-                    alive(name)
+                    _alive(where, cfg, failed, name, key, ev.at)
                 cfg = cfg.with_link(link)
             elif kind == "remove":
-                alive(value)
+                _alive(where, cfg, failed, value, key, ev.at)
                 cfg = cfg.without_module(value)
                 failed.discard(value)
             elif kind == "add":
@@ -144,10 +146,10 @@ def _replay(where, model, robot, rules):
                 for text in value.links:
                     for name in parse_link(text).modules:
                         if name != value.module:
-                            alive(name, key + ".links")
+                            _alive(where, cfg, failed, name, key + ".links", ev.at)
                 cfg = cfg.with_module(value.module, value.links)
             elif kind == "fail":
-                alive(value)
+                _alive(where, cfg, failed, value, key, ev.at)
                 failed.add(value)
         except ConfigurationError as e:
             raise ScenarioError(where, key, str(e)) from None

@@ -14,11 +14,12 @@ STEPS = 200  # progress reports per run
 
 
 class Result:
-    def __init__(self, loaded, world, epochs, checks):
+    def __init__(self, loaded, world, epochs, checks, drawings):
         self.loaded = loaded
         self.world = world
         self.epochs = epochs
         self.checks = checks
+        self.drawings = drawings  # per epoch, for plots: links and spanning-tree parents
 
     @property
     def ok(self):
@@ -86,7 +87,7 @@ def run_scenario(source, trace=False, progress=None):
     """Run a scenario (a path, a YAML string or a dict); returns its Result.
 
     Raises ScenarioError before anything runs if the scenario is not valid.
-    progress: called as progress(simulated time) while the run goes on.
+    progress: called as progress(simulated time, until) while the run goes on.
     """
     loaded = load_scenario(source)
     if loaded.model.physics:
@@ -110,10 +111,11 @@ def run_scenario(source, trace=False, progress=None):
     for k in range(1, STEPS + 1):
         world.run(until * k / STEPS)
         if progress is not None:
-            progress(world.engine.now)
+            progress(world.engine.now, until)
     for c in checks:
         c.pop("seen", None) if c["ok"] else None
-    return Result(loaded, world, log.finish(until), checks)
+    epochs = log.finish(until)
+    return Result(loaded, world, epochs, checks, log.drawings)
 
 
 # Without --trace, keep only the notes a reader of the result wants to look up.

@@ -1,0 +1,189 @@
+"""Scenario files end to end: the paper's experiments through the CLI, the result file,
+bad input refused, and the demo."""
+
+import json
+from pathlib import Path
+
+import pytest
+
+from conro.cli.main import main
+from conro.scenario import ScenarioError, run_scenario
+
+SCENARIOS = Path(__file__).resolve().parent.parent / "scenarios"
+PAPER = sorted(p.name for p in SCENARIOS.glob("*.yaml"))
+
+
+def test_every_experiment_of_the_paper_ships():
+    # snake-to-t (reconfiguration) is not there yet
+    for name in (
+        "quadruped-split",
+        "snake-lengths",
+        "snake-cut",
+        "snake-join",
+        "hexapod-walk",
+        "loop-roll",
+    ):
+        assert f"{name}.yaml" in PAPER
+
+
+@pytest.mark.parametrize("name", PAPER)
+def test_experiment_passes_check_through_the_cli(name, tmp_path, capsys):
+    out = tmp_path / "result.json"
+    assert main(["run", str(SCENARIOS / name), "--check", "--out", str(out)]) == 0
+    result = json.loads(out.read_text())
+    assert result["expect"] and all(e["ok"] for e in result["expect"])
+    assert list(result) == ["scenario", "seed", "until", "messages", "epochs", "expect"]
+    for epoch in result["epochs"]:
+        for comp in epoch["components"]:
+            assert set(comp) == {
+                "modules",
+                "task",
+                "gait",
+                "behaviors",
+                "converged_at",
+                "messages",
+                "displacement_m",
+            }
+
+
+def test_quadruped_split_epochs_and_components():
+    result = run_scenario(SCENARIOS / "quadruped-split.yaml").to_dict()
+    gaits = [[c["gait"] for c in e["components"]] for e in result["epochs"]]
+    assert gaits == [["four-legged-walk"], ["butterfly", "butterfly"], ["four-legged-walk"]]
+    assert [(e["start"], e["end"]) for e in result["epochs"]] == [(0, 20), (20, 40), (40, 60)]
+    first = result["epochs"][0]["components"][0]
+    assert first["modules"] == ["L1", "L2", "R1", "R2", "s1", "s2"]
+    assert first["behaviors"]["L1"] == "step-left" and first["behaviors"]["R1"] == "step-right"
+    assert 1.0 < first["converged_at"] < 2.0
+    total = sum(c["messages"] for e in result["epochs"] for c in e["components"])
+    assert total == result["messages"]["total"]
+
+
+def test_the_result_file_is_the_same_bytes_for_the_same_seed():
+    a = run_scenario(SCENARIOS / "snake-cut.yaml").to_json()
+    b = run_scenario(SCENARIOS / "snake-cut.yaml").to_json()
+    assert a == b
+
+
+def test_check_fails_with_exit_1_and_says_which(tmp_path, capsys):
+    bad = tmp_path / "wrong.yaml"
+    bad.write_text(
+        "name: wrong\nrobot: snake:3\nuntil: 10\nevents:\n"
+        "  - {at: 1, task: {module: m1, name: move}}\n"
+        "expect:\n  - {at: 9, component: [m1, m2, m3], gait: rolling}\n"
+    )
+    assert main(["run", str(bad), "--check"]) == 1
+    out = capsys.readouterr().out
+    assert "FAILED" in out and "rolling" in out
+
+
+def test_a_cut_only_involves_the_modules_of_the_cut_component():
+    source = {
+        "name": "two-snakes",
+        "robot": {
+            "modules": ["a1", "a2", "a3", "b1", "b2", "b3"],
+            "links": ["a1.f-a2.b", "a2.f-a3.b", "b1.f-b2.b", "b2.f-b3.b"],
+        },
+        "until": 30.0,
+        "events": [
+            {"at": 1.0, "task": {"module": "a1", "name": "move"}},
+            {"at": 1.0, "task": {"module": "b1", "name": "move"}},
+            {"at": 15.0, "detach": "a2.f-a3.b"},
+        ],
+    }
+    result = run_scenario(source)
+    keys_before = {n: result.world.controller(n).neg.key for n in ("b1", "b2", "b3")}
+    second = result.epochs[1]["components"]
+    b = next(c for c in second if c["modules"] == ["b1", "b2", "b3"])
+    # the untouched snake kept its tree: only its periodic SYNCs went out
+    assert b["messages"] <= 2 * (15 // 10 + 1)
+    assert {n: result.world.controller(n).neg.key for n in ("b1", "b2", "b3")} == keys_before
+    assert [c["gait"] for c in second] == ["caterpillar", "caterpillar", "caterpillar"]
+
+
+def test_demo_writes_its_report_and_pictures(tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    assert main(["demo"]) == 0
+    out = tmp_path / "conro-demo"
+    result = json.loads((out / "result.json").read_text())
+    assert result["scenario"] == "quadruped-split" and all(e["ok"] for e in result["expect"])
+    for name in ("epoch-1.png", "epoch-2.png", "epoch-3.png", "timeline.png", "trace.jsonl"):
+        assert (out / name).stat().st_size > 0
+
+
+def test_schema_is_printed(capsys):
+    assert main(["schema"]) == 0
+    schema = json.loads(capsys.readouterr().out)
+    assert {"name", "robot", "until"} <= set(schema["required"])
+
+
+GOOD = "name: x\nrobot: snake:3\nuntil: 10\n"
+BAD = [
+    ("robot: snake:3\nuntil: 10\n", "name"),
+    ("name: x\nuntil: 10\n", "robot"),
+    ("name: x\nrobot: snake:3\n", "until"),
+    (GOOD + "colour: red\n", "colour"),
+    ("name: x\nrobot: snake:3\nuntil: ten\n", "until"),
+    ("name: x\nrobot: snake:3\nuntil: -1\n", "until"),
+    ("name: x\nrobot: snake:0\nuntil: 10\n", "robot"),
+    ("name: x\nrobot: blob\nuntil: 10\n", "robot"),
+    ("name: x\nrobot: {modules: [a, b], links: ['a.f-b.f']}\nuntil: 10\n", "robot"),
+    ("name: x\nrobot: {modules: [a, a]}\nuntil: 10\n", "robot"),
+    ("name: x\nrobot: {modules: [a], links: ['a.f-a.b']}\nuntil: 10\n", "robot"),
+    (GOOD + "link: {loss: 1.5}\n", "link.loss"),
+    (GOOD + "link: {baud: fast}\n", "link.baud"),
+    (GOOD + "link: {speed: 3}\n", "link.speed"),
+    (GOOD + "seed: -1\n", "seed"),
+    (GOOD + "events: [{at: 1, fly: m1}]\n", "events[0].fly"),
+    (GOOD + "events: [{at: 1}]\n", "events[0]"),
+    (GOOD + "events: [{at: 1, fail: m1, remove: m2}]\n", "events[0]"),
+    (GOOD + "events: [{at: 1, task: {module: m9, name: move}}]\n", "events[0].task.module"),
+    (GOOD + "events: [{at: 1, task: {module: m1, name: dance}}]\n", "events[0].task.name"),
+    (GOOD + "events: [{at: 1, task: {module: m1, name: reconfigure}}]\n", "events[0].task"),
+    (
+        GOOD + "events: [{at: 1, detach: 'm2.f-m3.b'}, {at: 2, detach: 'm2.f-m3.b'}]\n",
+        "events[1].detach",
+    ),
+    (GOOD + "events: [{at: 1, attach: 'm1.f-m3.b'}]\n", "events[0].attach"),
+    (GOOD + "events: [{at: 1, remove: m2}, {at: 2, fail: m2}]\n", "events[1].fail"),
+    (GOOD + "events: [{at: 1, add: {module: m2, links: []}}]\n", "events[0].add.module"),
+    (GOOD + "events: [{at: 1, add: {module: X, links: ['m3.f-Y.b']}}]\n", "events[0].add"),
+    (GOOD + "events: [{at: 11, fail: m1}]\n", "events[0].at"),
+    (GOOD + "events: [{at: 1, loss: 2}]\n", "events[0].loss"),
+    (GOOD + "expect: [{at: 5, component: [m1], gait: flying}]\n", "expect[0].gait"),
+    (GOOD + "expect: [{at: 50, component: [m1], gait: hold}]\n", "expect[0].at"),
+    (GOOD + "rules: nosuch.yaml\n", "rules"),
+    (GOOD + "physics: maybe\n", "physics"),
+    ("- a\n- list\n", "mapping"),
+    ("name: [unclosed\n", "YAML"),
+]
+
+
+@pytest.mark.parametrize("text,key", BAD, ids=[k for _, k in BAD])
+def test_bad_scenario_is_refused_with_exit_2_naming_the_key(text, key, tmp_path, capsys):
+    path = tmp_path / "bad.yaml"
+    path.write_text(text)
+    out = tmp_path / "result.json"
+    trace = tmp_path / "trace.jsonl"
+    code = main(
+        [
+            "run",
+            str(path),
+            "--out",
+            str(out),
+            "--trace",
+            str(trace),
+            "--plot",
+            str(tmp_path / "plots"),
+        ]
+    )
+    err = capsys.readouterr().err
+    assert code == 2
+    assert str(path) in err and key in err
+    assert err.count("\n") == 1  # one clear message
+    assert not out.exists() and not trace.exists() and not (tmp_path / "plots").exists()
+
+
+def test_bad_scenario_raises_scenario_error_from_the_api():
+    with pytest.raises(ScenarioError, match="until"):
+        run_scenario({"name": "x", "robot": "snake:2"})
