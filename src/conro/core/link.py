@@ -211,6 +211,7 @@ class Link:
         kind, seq, fresh, payload = got
         self.up.link_evidence(now, c)
         if self.b[c] == ANS:
+            self.b[_TR + c] = 0
             out.append((LINE, c, 0))  # acknowledge
             self.token[c] = (self.token[c] + 1) & 0xFFFF
             self._idle(now, out, c)
@@ -248,6 +249,14 @@ class Link:
             self._timer(now, out, c, wait)
         elif st == ANS:  # T2: the data never came
             out.append((LINE, c, 0))
+            n = self.b[_TR + c] + 1
+            if n >= MAX_TRIES and self.b[_LV + c]:
+                # A line held High that never brings data: the neighbour is not working.
+                self.b[c] = IDLE
+                self.drop_queue(c)
+                self.up.link_absent(now, c)
+                return
+            self.b[_TR + c] = n
             # If the neighbour's line is still High it may be answering us in turn: wait a
             # random moment before answering it again, or the two could answer forever.
             self.b[c] = BACKOFF

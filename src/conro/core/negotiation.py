@@ -249,11 +249,9 @@ class Negotiation:
         # Every neighbour has spoken: add our own share to the subtree's counts.
         acc = self.acc
         mask = self.mask
-        remote_spine = 0
-        for c in range(4):
-            if self.remote[c] & 4 and mask >> c & 1:
-                remote_spine |= 1 << c
-        lat, half, spine, piece = own_counts(mask, remote_spine)
+        behind = self.remote[0]  # what holds our back connector (b = 0)
+        spine_behind = mask & 1 and behind & 8 and behind & 7 == 7  # a spine module's f
+        lat, half, spine, piece = own_counts(mask, spine_behind)
         acc[0] += 1
         acc[1] += _BITS[mask]
         acc[3] += lat

@@ -9,7 +9,7 @@ a few counts over the subtree; the root decides the gait from them (SPEC section
                          a cycle of axial links (links = modules)      -> rolling
     otherwise a spine with legs when the component is a tree, no module has exactly one
     of l and r linked (every lateral link leaves a spine module), and the spine modules
-    form a single axial chain (exactly one of them has no spine module behind its b):
+    form a single axial chain (exactly one of them has no spine module's f behind its b):
         1 spine module -> butterfly, 2 -> four-legged walk, 3 -> six-legged walk,
         4 or more -> legged walk
     anything else -> hold (unless a user rule names a gait for these counts).
@@ -60,17 +60,18 @@ def is_spine(mask):
     return mask & LATERAL == LATERAL
 
 
-def own_counts(mask, remote_spine):
+def own_counts(mask, spine_behind):
     """This module's share of the counts: (lateral links, half-lateral, spine, pieces).
 
-    mask: its active connectors; remote_spine: mask of connectors whose neighbour is a spine
-    module.  A lateral link is counted at its male end; a spine piece starts at a spine
-    module with no spine module behind its back connector.
+    mask: its active connectors; spine_behind: its back connector holds the f connector of
+    a spine module.  A lateral link is counted at its male end; a spine piece starts at a
+    spine module with no spine module axially behind it (a spine module hanging from
+    another's side starts a piece of its own: the spine is then no axial chain).
     """
     lat = (1 if mask >> L & 1 else 0) + (1 if mask >> R & 1 else 0)
     half = 1 if lat == 1 else 0
     spine = 1 if lat == 2 else 0
-    piece = 1 if spine and not remote_spine >> B & 1 else 0
+    piece = 1 if spine and not spine_behind else 0
     return lat, half, spine, piece
 
 

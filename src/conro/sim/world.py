@@ -186,7 +186,16 @@ class World:
             self.alive[i] = 0
             self.present[i] = 0
         elif what == "fail":
-            self.alive[self.index[arg]] = 0
+            i = self.index[arg]
+            self.alive[i] = 0
+            # A dead module's lines go dark: a neighbour it was talking to sees Low.
+            for c in range(4):
+                port = i * 4 + c
+                q = self.peer[port]
+                if self.out_level[port]:
+                    self.out_level[port] = 0
+                    if q >= 0:
+                        self.engine.at(t + self.p.bit, EV_LINE, q >> 2, q & 3, 0)
         elif what == "loss":
             self.loss = arg
         elif what == "task":
