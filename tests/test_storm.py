@@ -7,7 +7,6 @@ of the live robot agrees on one task and runs one gait: the one its shape calls 
 
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-from shapeoracle import classify
 
 from conro.core.negotiation import DONE
 from conro.core.tasks import make_task
@@ -16,6 +15,8 @@ from conro.model.random_shapes import random_configuration
 from conro.rules import default_rules
 from conro.scenario.epochs import components
 from conro.sim.build import make_world, schedule
+
+from shapeoracle import classify
 
 GAITS = default_rules().gaits
 SETTLE_AFTER = 12.0  # seconds after the last change (bench/recovery.py supports far less)
