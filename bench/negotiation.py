@@ -1,7 +1,8 @@
 """Benchmark: DISTINCT negotiation on snakes, random trees and the hexapod (issue: DISTINCT).
 
 For each shape and size, 1 initiator and k = 2, 8, N/10 initiators (same task and priority,
-started at once at random modules once probing has found the links): messages and bytes,
+started at once at random modules once probing has found the links): negotiation messages
+(EXPLORE, ECHO, START: behaviour selection rides on them) and their bytes,
 simulated time from the task to the last module told of the end, in one-hop frame times
 (the hop of the longest negotiation frame, handshake included), wall time from the task to
 the end (probing goes on meanwhile, as it does on the robot), µs of wall time per message,
@@ -43,6 +44,7 @@ def peak_rss_bytes():
 
 def one(shape, n, k, seed=1):
     """Run one negotiation in this process; returns a dict of figures."""
+    from conro.core.messages import K_ECHO, K_EXPLORE, K_START
     from conro.core.params import LinkParams
     from conro.core.tasks import make_task
     from conro.model import configuration
@@ -89,8 +91,9 @@ def one(shape, n, k, seed=1):
     agreed = sum(1 for c in world.ctl if c.neg is not None and c.neg.state == 3)
     if len(final) != 1:
         agreed = 0  # more than one tree left: a failure, shown in the table
-    msgs = sum(c.sent for c in world.ctl)
-    nbytes = sum(c.link.bytes_sent for c in world.ctl if c.link is not None)
+    negotiation = (K_EXPLORE, K_ECHO, K_START)
+    msgs = sum(world.frames_by_kind.get(k, 0) for k in negotiation)
+    nbytes = sum(world.bytes_by_kind.get(k, 0) for k in negotiation)
     return {
         "shape": shape,
         "n": n,

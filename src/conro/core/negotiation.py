@@ -282,12 +282,13 @@ class Negotiation:
         self.role = self.found if (self.found is not None and self.gait >= 3) else _NO_ROLE
         self.axial = 0
         # Start together once START has had time to reach the deepest module.
-        lead = (height + 1) * self.ctl.hop_time(START_SIZE)
-        self.lead = lead if lead < MAX_LEAD else MAX_LEAD
+        wave = (height + 1) * self.ctl.hop_time(START_SIZE)
+        self.lead = wave if wave < MAX_LEAD else MAX_LEAD
         self.ref = now
         out.append((NOTE, "terminated", (self.task, self.key[0], n, edges, self.gait)))
         self._done(now, out)
-        self._arm_sync(now, out)
+        # The first SYNC waits for START to be through: before, it would chase it.
+        self._arm_sync(now, out, 1.5 * wave if 1.5 * wave > SYNC_PERIOD else SYNC_PERIOD)
 
     def _done(self, now, out):
         self.state = DONE
@@ -319,9 +320,9 @@ class Negotiation:
         return now - self.ref + transit
 
     # -- re-synchronisation ------------------------------------------------------------
-    def _arm_sync(self, now, out):
+    def _arm_sync(self, now, out, delay=None):
         self.sync_token = t = (self.sync_token + 1) & 0xFFFF
-        out.append((TIMER, t * SLOTS + SLOT_SYNC, SYNC_PERIOD))
+        out.append((TIMER, t * SLOTS + SLOT_SYNC, SYNC_PERIOD if delay is None else delay))
 
     def on_sync_timer(self, now, token, out):
         if token != self.sync_token or not self.root or self.state != DONE:

@@ -67,6 +67,7 @@ class World:
         self.obs.bind(self)
         self.frames_sent = 0
         self.frames_by_kind = {}  # message kind -> frames sent (repeats included)
+        self.bytes_by_kind = {}  # message kind -> bytes of those frames
         self.sent_by = array("q")  # frames sent by each module (repeats included)
         self.before_change = None  # called as f(world, t) before a topology event
         self.frames_lost = 0
@@ -248,6 +249,7 @@ class World:
         self.sent_by[i] += 1
         kind = frame[0] >> 2
         self.frames_by_kind[kind] = self.frames_by_kind.get(kind, 0) + 1
+        self.bytes_by_kind[kind] = self.bytes_by_kind.get(kind, 0) + len(frame)
         start = t + self.p.t3 / self.rate[i]  # the sender's preparation time, then data
         self.obs.frame_sent(start, i, c, frame)
         q = self.peer[i * 4 + c]
