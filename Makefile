@@ -31,6 +31,7 @@ lint: $(STAMP)
 bench: $(STAMP)
 	$(BIN)/python bench/probing.py
 	$(BIN)/python bench/negotiation.py
+	$(BIN)/python bench/recovery.py
 
 clean:
 	rm -rf $(VENV) .mpy conro-demo .pytest_cache
