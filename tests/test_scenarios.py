@@ -59,6 +59,61 @@ def test_quadruped_split_epochs_and_components():
     assert total == result["messages"]["total"]
 
 
+def test_snake_to_t_reconfigures_itself_then_strokes():
+    result = run_scenario(SCENARIOS / "snake-to-t.yaml")
+    notes = [
+        (r["m"], r["ev"])
+        for r in result.world.obs.dicts()
+        if r["ev"] in ("undock", "dock", "plan_done", "plan_failed")
+    ]
+    assert notes == [
+        ("m4", "undock"),
+        ("m4", "dock"),
+        ("m4", "dock"),
+        ("m4", "plan_done"),
+        ("m3", "undock"),
+    ]
+    # every step is a topology change: the epochs follow them
+    assert len(result.epochs) == 5
+    last = result.epochs[-1]["components"]
+    assert [c["gait"] for c in last] == ["butterfly"] and last[0]["task"] == "move"
+    links = sorted(f"{a}.{'blrf'[c]}-{b}.b" for a, c, b in result.drawings[-1][0])
+    assert links == ["m1.f-m2.b", "m2.f-m3.b", "m4.l-m1.b", "m4.r-m5.b", "m5.f-m6.b", "m6.f-m7.b"]
+
+
+def test_a_dock_with_nothing_in_reach_fails_and_the_plan_ends():
+    source = {
+        "name": "no-reach",
+        "robot": "snake:3",
+        "until": 10.0,
+        "events": [
+            {
+                "at": 1.0,
+                "task": {
+                    "module": "m2",
+                    "name": "reconfigure",
+                    "plan": [
+                        {
+                            "path": [],
+                            "connector": "l",
+                            "do": "dock",
+                            "to": {"path": [f], "connector": "b"},
+                        }
+                        for f in ["f"]
+                    ],
+                },
+            }
+        ],
+    }
+    result = run_scenario(source)
+    evs = [
+        (r["ev"], r.get("ok"))
+        for r in result.world.obs.dicts()
+        if r["ev"] in ("dock", "plan_failed")
+    ]
+    assert evs == [("dock", False), ("plan_failed", None)]
+
+
 def test_the_result_file_is_the_same_bytes_for_the_same_seed():
     a = run_scenario(SCENARIOS / "snake-cut.yaml").to_json()
     b = run_scenario(SCENARIOS / "snake-cut.yaml").to_json()
@@ -153,6 +208,26 @@ BAD = [
     (GOOD + "expect: [{at: 5, component: [m1], gait: flying}]\n", "expect[0].gait"),
     (GOOD + "expect: [{at: 50, component: [m1], gait: hold}]\n", "expect[0].at"),
     (GOOD + "rules: nosuch.yaml\n", "rules"),
+    (
+        GOOD + "events: [{at: 1, task: {module: m1, name: reconfigure, plan: "
+        "[{connector: f, do: dock}]}}]\n",
+        "events[0].task.plan[0]",
+    ),
+    (
+        GOOD + "events: [{at: 1, task: {module: m1, name: reconfigure, plan: "
+        "[{path: [l], connector: f, do: undock}]}}]\n",
+        "events[0].task.plan[0].path",
+    ),
+    (
+        GOOD + "events: [{at: 1, task: {module: m1, name: reconfigure, plan: "
+        "[{connector: f, do: dock, to: {path: [f], connector: f}}]}}]\n",
+        "events[0].task.plan[0]",
+    ),
+    (
+        GOOD + "events: [{at: 1, task: {module: m1, name: move, plan: "
+        "[{connector: f, do: undock}]}}]\n",
+        "events[0].task",
+    ),
     (GOOD + "physics: maybe\n", "physics"),
     ("- a\n- list\n", "mapping"),
     ("name: [unclosed\n", "YAML"),

@@ -11,6 +11,7 @@ index, no global address, no module count.
     on_frame(now, c, data)       a frame (bytes) arrived on c
     on_probe(now, c)             a probing pulse arrived on c (the filter told it from data)
     on_task(now, task)           a task was given to this module from outside
+    on_dock(now, c, ok)          a DOCK or UNDOCK on c was carried out (ok) or failed
     send(now, c, payload)        application data to the neighbour on c (hosts, tests)
 
 Every module holds the same decision rules (a rules.RuleTable, like firmware); without
@@ -36,6 +37,7 @@ from .messages import (
     stamp,
 )
 from .negotiation import SLOT_SYNC, Negotiation
+from .plan import K_PLAN, K_PLAN_DONE, SLOT_PLAN, Plan, decode_done, decode_plan
 from .probing import Prober, topology_note
 from .rng import Rng
 from .rules import hold_table
@@ -61,6 +63,7 @@ class Controller:
         "neg",
         "rules",
         "runner",
+        "plan",
         "_out",
         "on_probe",
     )
@@ -82,6 +85,7 @@ class Controller:
         self.bad_frames = 0
         self.neg = None  # DISTINCT state, made when the module first hears of a task
         self.runner = None  # the behaviour being run, made when the first one starts
+        self.plan = None  # reconfiguration plans: made when one passes through this module
         self._out = None
 
     # -- what the module knows of itself -------------------------------------------------
@@ -107,6 +111,8 @@ class Controller:
                 self.runner.on_timer(now, key >> 3, out)
             elif slot == SLOT_SYNC and self.neg is not None:
                 self.neg.on_sync_timer(now, key >> 3, out)
+            elif slot == SLOT_PLAN and self.plan is not None:
+                self.plan.on_timer(now, key >> 3, out)
             return out
         out = self._out = []
         (self.link or self._link()).on_timer(now, slot, key >> 3, out)
@@ -123,10 +129,28 @@ class Controller:
         return out
 
     def on_task(self, now, task):
-        """task: (task code, priority), see tasks.py."""
-        out = self._out = [(NOTE, "task", task)]
+        """task: (task code, priority), or for reconfigure (code, priority, steps, then):
+        see tasks.py and plan.py."""
+        out = self._out = [(NOTE, "task", task[:2])]
         self._neg().give(now, task[0], task[1], out)
+        if len(task) > 2 and task[2]:
+            self._plan().begin(now, task[2], task[3], task[1], out)
         return out
+
+    def on_dock(self, now, c, ok):
+        out = self._out = []
+        if self.plan is not None:
+            self.plan.docked(now, c, ok, out)
+        return out
+
+    def _plan(self):
+        if self.plan is None:
+            self.plan = Plan(self)
+        return self.plan
+
+    def plan_finished(self, now, then, priority, out):
+        """The plan is over: take up the task that follows it (a newer negotiation)."""
+        self._neg().give(now, then, priority, out)
 
     def send(self, now, c, payload):
         out = self._out = []
@@ -208,6 +232,8 @@ class Controller:
     def link_delivered(self, now, c, kind):
         self.prober.comm(now, c)
         self.sent += 1
+        if kind == K_PLAN_DONE and self.plan is not None:
+            self.plan.delivered(now, c, kind, self._out)
 
     def link_received(self, now, c, kind, payload):
         pr = self.prober
@@ -235,6 +261,16 @@ class Controller:
             m = decode_sync(payload)
             if m is not None:
                 self._neg().on_sync(now, c, m[0], m[1], out)
+                return
+        elif kind == K_PLAN:
+            m = decode_plan(payload)
+            if m is not None:
+                self._plan().on_plan(now, c, *m, out)
+                return
+        elif kind == K_PLAN_DONE:
+            m = decode_done(payload)
+            if m is not None:
+                self._plan().on_done(now, c, *m, out)
                 return
         elif kind == K_APP:
             out.append((NOTE, "app", (c, payload)))

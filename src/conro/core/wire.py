@@ -17,8 +17,17 @@ MAX_FRAME = 48  # bytes; the receiver's data timeout allows for a frame this lon
 K_PING = 1  # probing by communication: an empty message that proves the link
 K_APP = 2  # opaque payload handed up to whoever asked the link layer to send it
 
-# 3..6: negotiation and synchronisation (messages.py)
-KIND_NAMES = {K_PING: "ping", K_APP: "app", 3: "explore", 4: "echo", 5: "start", 6: "sync"}
+# 3..6: negotiation and synchronisation (messages.py); 7, 8: reconfiguration (plan.py)
+KIND_NAMES = {
+    K_PING: "ping",
+    K_APP: "app",
+    3: "explore",
+    4: "echo",
+    5: "start",
+    6: "sync",
+    7: "plan",
+    8: "plan_done",
+}
 
 
 def _crc8_table():

@@ -12,7 +12,11 @@ import yaml
 from pydantic import ValidationError
 
 from ..core.params import LinkParams
-from ..core.tasks import make_task
+from ..core.plan import DO_DOCK, DO_UNDOCK
+from ..core.ports import index
+from ..core.tasks import make_task, task_code
+
+DO = {"dock": DO_DOCK, "undock": DO_UNDOCK}
 from ..model import ConfigurationError, configuration, parse_link
 from ..rules import RulesError, default_rules, load_rules
 from ..rules.yaml_errors import yaml_problem
@@ -99,6 +103,41 @@ def load_scenario(source):
     return Loaded(where, base, model, robot, params, rules, events)
 
 
+def follow(cfg, start, hops):
+    """The module reached from `start` along connector letters `hops`, or None."""
+    here = start
+    for letter in hops:
+        there = cfg.neighbours(here).get(letter)
+        if there is None:
+            return None
+        here = there[0]
+    return here
+
+
+def _plan(where, key, cfg, task):
+    """The plan as the controller takes it: ((hops, connector, do), ...); paths checked."""
+    steps = []
+    for k, step in enumerate(task.plan):
+        at = f"{key}.plan[{k}]"
+        actor = follow(cfg, task.module, step.path)
+        if actor is None:
+            raise ScenarioError(
+                where, at + ".path", f"{step.path} leads nowhere from {task.module}"
+            )
+        if step.do == "dock":
+            target = follow(cfg, task.module, step.to.path)
+            if target is None:
+                raise ScenarioError(
+                    where, at + ".to.path", f"{step.to.path} leads nowhere from {task.module}"
+                )
+            if (step.connector == "b") == (step.to.connector == "b"):
+                raise ScenarioError(
+                    where, at, "a dock joins a male connector (l, r, f) and a back connector (b)"
+                )
+        steps.append((tuple(index(c) for c in step.path), index(step.connector), DO[step.do]))
+    return tuple(steps)
+
+
 def _alive(where, cfg, failed, name, key, at):
     if name not in cfg:
         raise ScenarioError(where, key, f"no module {name!r} at time {at}")
@@ -124,6 +163,8 @@ def _replay(where, model, robot, rules):
             if kind == "task":
                 _alive(where, cfg, failed, value.module, key + ".module", ev.at)
                 task = make_task(value.name, value.priority)
+                if value.plan:
+                    task = task + (_plan(where, key, cfg, value), task_code(value.then))
                 out.append((ev.at, i, kind, (value.module, task, value)))
                 continue
             if kind == "detach":

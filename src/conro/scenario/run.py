@@ -2,6 +2,7 @@
 
 import json
 
+from ..core.ports import index
 from ..core.wire import kind_name
 from ..sim.build import link_ports
 from ..sim.observer import Observer
@@ -47,7 +48,9 @@ class Result:
 def _schedule(world, loaded):
     for at, _, kind, value in loaded.events:
         if kind == "task":
-            module, task, _spec = value
+            module, task, spec = value
+            if spec.plan:
+                world.schedule(at, "call", _contacts(module, spec))
             world.schedule(at, "task", (module, task))
         elif kind in ("attach", "detach"):
             world.schedule(at, kind, link_ports(value))
@@ -55,6 +58,40 @@ def _schedule(world, loaded):
             world.schedule(at, "add", (value.module, [link_ports(x) for x in value.links]))
         else:  # remove, fail: a module name; loss: a probability
             world.schedule(at, kind, value)
+
+
+def _follow(world, name, hops):
+    """Name of the module reached from `name` along connector letters, or None."""
+    i = world.index[name]
+    for letter in hops:
+        q = world.peer[i * 4 + index(letter)]
+        if q < 0:
+            return None
+        i = q >> 2
+    return world.names[i]
+
+
+def _contacts(module, spec):
+    """Tell the world where each docking step's connector will find its partner.
+
+    The simulator has no geometry: the plan's `to:` stands for the docking guidance that
+    brings the two connectors together.  Paths are taken on the robot as it is when the
+    task is given, before any step changes it.
+    """
+
+    def register(world, t):
+        for step in spec.plan:
+            if step.do != "dock":
+                continue
+            actor = _follow(world, module, step.path)
+            target = _follow(world, module, step.to.path)
+            if actor is not None and target is not None:
+                world.contacts[(actor, index(step.connector))] = (
+                    target,
+                    index(step.to.connector),
+                )
+
+    return register
 
 
 def _expectations(world, loaded, checks):
@@ -119,6 +156,18 @@ def run_scenario(source, trace=False, progress=None):
 
 
 # Without --trace, keep only the notes a reader of the result wants to look up.
-_KEPT = ("task", "terminated", "topology", "absent", "gave_up", "outranked")
+_KEPT = (
+    "task",
+    "terminated",
+    "topology",
+    "absent",
+    "gave_up",
+    "outranked",
+    "dock",
+    "undock",
+    "plan",
+    "plan_done",
+    "plan_failed",
+)
 
 __all__ = ["Result", "run_scenario"]

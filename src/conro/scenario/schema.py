@@ -31,13 +31,32 @@ class Robot(Strict):
     links: list[str] = []
 
 
+Connector = Literal["b", "l", "r", "f"]
+
+
+class Target(Strict):
+    """Where a docking connector goes: a module by its path from the initiator, as the
+    robot was when the task was given, and its connector."""
+
+    path: list[Connector] = Field(default=[], max_length=16)
+    connector: Connector
+
+
 class Step(Strict):
     """One step of a reconfiguration plan (docs/scenarios.md)."""
 
-    path: list[Literal["b", "l", "r", "f"]] = []
-    connector: Literal["b", "l", "r", "f"]
+    path: list[Connector] = Field(default=[], max_length=16)
+    connector: Connector
     do: Literal["undock", "dock"]
-    to: dict | None = None
+    to: Target | None = None
+
+    @model_validator(mode="after")
+    def _target_for_docking(self):
+        if self.do == "dock" and self.to is None:
+            raise ValueError("a dock step needs `to:` (the connector it docks to)")
+        if self.do == "undock" and self.to is not None:
+            raise ValueError("an undock step has no `to:`")
+        return self
 
 
 class Task(Strict):

@@ -17,7 +17,7 @@ def mask_letters(mask):
     return "".join(NAMES[c] for c in range(4) if mask >> c & 1)
 
 
-_CONNECTOR_NOTES = ("absent", "suspect", "retry", "bad_frame", "dock", "undock", "frame_lost")
+_CONNECTOR_NOTES = ("absent", "suspect", "retry", "bad_frame", "frame_lost")
 
 
 class Observer:
@@ -96,6 +96,8 @@ def _fields(what, detail):
         return {"c": NAMES[detail[0]], "data": bytes(detail[1]).hex()}
     if what in _CONNECTOR_NOTES:
         return {"c": NAMES[detail]}
+    if what in ("dock", "undock"):
+        return {"c": NAMES[detail[0]], "ok": detail[1]}
     if what == "gave_up":
         return {"c": NAMES[detail[0]], "kind": detail[1]}
     if what in ("frame_sent", "frame_arrived"):

@@ -36,6 +36,9 @@ EV_LINE = 1
 EV_FRAME = 2
 EV_BOOT = 3
 EV_WORLD = 4  # a topology or loss event from the scenario
+EV_DOCK = 5  # a module's DOCK or UNDOCK is over: tell it how it went
+
+DOCK_TIME = 0.5  # seconds a latch takes to engage or release
 
 _HOST_SEED_SALT = 0x5EED
 _TOPOLOGY = ("attach", "detach", "add", "remove", "fail")
@@ -70,6 +73,9 @@ class World:
         self.bytes_by_kind = {}  # message kind -> bytes of those frames
         self.sent_by = array("q")  # frames sent by each module (repeats included)
         self.before_change = None  # called as f(world, t) before a topology event
+        # Where a module's connector can dock: {(module, connector): (module, connector)}.
+        # The simulator has no geometry; a host that has it (physics) decides by distance.
+        self.contacts = {}
         self.frames_lost = 0
         self.pulses_lost = 0
         self._edges = deque()  # handshake edges of this instant, not yet delivered
@@ -238,11 +244,39 @@ class World:
             elif op == _JOINT:
                 self.obs.joint(t, i, a, b)
             elif op == _DOCK or op == _UNDOCK:
-                self.obs.note(t, i, "dock" if op == _DOCK else "undock", a)
-                if op == _UNDOCK:
-                    self._detach_port(i * 4 + a)
+                self._dock(i, t, a, op == _DOCK)
         if self._edges and not self._draining:
             self._drain(t)
+
+    def _dock(self, i, t, c, dock):
+        """Carry out a module's DOCK or UNDOCK on connector c; report after DOCK_TIME."""
+        port = i * 4 + c
+        if dock:
+            other = self.contacts.get((self.names[i], c))
+            ok = False
+            if other is not None and self.peer[port] < 0:
+                j, cj = self.index.get(other[0]), other[1]
+                if (
+                    j is not None
+                    and self.present[j]
+                    and self.alive[j]
+                    and self.peer[j * 4 + cj] < 0
+                    and (c == 0) != (cj == 0)  # one male connector, one back connector
+                ):
+                    if self.before_change is not None:
+                        self.before_change(self, t)
+                    if c:
+                        self._attach(self.names[i], c, self.names[j], cj)
+                    else:
+                        self._attach(self.names[j], cj, self.names[i], c)
+                    ok = True
+        else:
+            ok = self.peer[port] >= 0
+            if ok and self.before_change is not None:
+                self.before_change(self, t)
+            self._detach_port(port)
+        self.obs.note(t, i, "dock" if dock else "undock", (c, ok))
+        self.engine.at(t + DOCK_TIME, EV_DOCK, i, c, ok)
 
     def _send(self, i, t, c, frame):
         self.frames_sent += 1
@@ -364,6 +398,9 @@ class World:
                 if alive[i] and peer[src] == i * 4 + a:
                     self.obs.frame_arrived(t, i, a, data)
                     do(i, t, ctl[i].on_frame(t * rate[i], a, data))
+            elif kind == EV_DOCK:
+                if alive[i]:
+                    do(i, t, ctl[i].on_dock(t * rate[i], a, b))
             elif kind == EV_BOOT:
                 if alive[i]:
                     self.obs.note(t, i, "boot", None)
