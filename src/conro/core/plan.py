@@ -5,8 +5,9 @@ module that received the task to the module that acts, `connector` the connector
 or undocks, `do` DOCK or UNDOCK.  The initiator sends each step along its path (PLAN),
 the acting module carries it out and the outcome travels back along the way it came
 (PLAN_DONE); only then does the next step leave.  (An undock that would cut that very way
-back is confirmed first and carried out as soon as the confirmation has crossed the link.)  When the last step is confirmed the
-initiator takes up the task that follows (`then`, default move): a newer negotiation, so
+back is confirmed first and carried out as soon as the confirmation has crossed the link.)
+When the last step is confirmed the initiator takes up the task that follows (`then`,
+default move): a newer negotiation, so
 the component settles on it with its new shape.  A step that fails (nothing to dock to)
 ends the plan early, with the same hand-over.
 

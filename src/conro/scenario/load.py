@@ -15,13 +15,13 @@ from ..core.params import LinkParams
 from ..core.plan import DO_DOCK, DO_UNDOCK
 from ..core.ports import index
 from ..core.tasks import make_task, task_code
-
-DO = {"dock": DO_DOCK, "undock": DO_UNDOCK}
 from ..model import ConfigurationError, configuration, parse_link
 from ..rules import RulesError, default_rules, load_rules
 from ..rules.yaml_errors import yaml_problem
 from .errors import ScenarioError
 from .schema import Scenario
+
+DO = {"dock": DO_DOCK, "undock": DO_UNDOCK}
 
 
 class Loaded:
