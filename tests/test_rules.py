@@ -84,3 +84,28 @@ def test_the_default_rules_cover_every_gait():
     for code in range(1, 7):
         assert code in used, rules.gaits[code]
     assert configuration("quadruped")  # and load without error
+
+
+def test_a_scenario_names_its_rule_file(tmp_path):
+    from conro.scenario import run_scenario
+
+    (tmp_path / "my-gaits.yaml").write_text(USER)
+    scenario = tmp_path / "ell.yaml"
+    scenario.write_text(
+        "name: ell\nrobot: {modules: [a, b], links: ['a.l-b.b']}\nrules: my-gaits.yaml\n"
+        "until: 10\nevents:\n  - {at: 1, task: {module: a, name: move}}\n"
+        "expect:\n  - {at: 8, component: [a, b], gait: side-wiggle}\n"
+    )
+    result = run_scenario(scenario)
+    assert result.ok
+    assert result.epochs[0]["components"][0]["behaviors"] == {"a": "wiggle", "b": "wiggle"}
+
+
+def test_a_scenario_with_a_broken_rule_file_is_refused(tmp_path):
+    from conro.scenario import ScenarioError, run_scenario
+
+    (tmp_path / "bad.yaml").write_text("rules: [{behaviour: nosuch}]\n")
+    scenario = tmp_path / "s.yaml"
+    scenario.write_text("name: s\nrobot: snake:2\nrules: bad.yaml\nuntil: 5\n")
+    with pytest.raises(ScenarioError, match=r"rules: .*bad.yaml: rules\[0\]: unknown behaviour"):
+        run_scenario(scenario)
