@@ -157,12 +157,6 @@ class Controller:
         self._link().send(now, c, K_APP, payload, out)
         return out
 
-    def ping(self, now, c):
-        """Probe c by communication: an empty frame whose handshake proves the link."""
-        out = self._out = []
-        self._link().send(now, c, K_PING, b"", out)
-        return out
-
     @property
     def task(self):
         """(task code, priority) this module holds, or None."""

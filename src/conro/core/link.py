@@ -92,17 +92,10 @@ class Link:
         self.bytes_sent = 0  # every frame put on the wire, repeats included
 
     # -- helpers -----------------------------------------------------------------------
-    def busy(self, c):
-        return self.b[c] != IDLE
-
     def busy_mask(self):
         """Connectors in the middle of a handshake, as a mask."""
         b = self.b
         return (1 if b[0] else 0) | (2 if b[1] else 0) | (4 if b[2] else 0) | (8 if b[3] else 0)
-
-    def pending(self, c):
-        q = self.queue
-        return 0 if q is None or q[c] is None else len(q[c])
 
     def _pop(self, c):
         """Drop the frame at the head of c's queue (it is done); returns its kind."""

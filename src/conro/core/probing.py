@@ -98,9 +98,6 @@ class Prober:
         self.lost += missed if missed > 1 else 1
         self._reestimate(now)
 
-    def evidence(self, now, c):
-        self.last_ev[c] = now
-
     def comm(self, now, c):
         ev = self.last_ev
         ev[c] = now

@@ -21,14 +21,3 @@ class Engine:
         """Schedule event `kind` for module `i` at absolute time t."""
         self.seq += 1
         heapq.heappush(self.heap, (t, self.seq, kind, i, a, b))
-
-    def pop(self):
-        entry = heapq.heappop(self.heap)
-        self.now = entry[0]
-        return entry
-
-    def peek_time(self):
-        return self.heap[0][0] if self.heap else None
-
-    def __len__(self):
-        return len(self.heap)
