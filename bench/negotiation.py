@@ -46,6 +46,8 @@ def one(shape, n, k, seed=1):
     """Run one negotiation in this process; returns a dict of figures."""
     from conro.core.messages import K_ECHO, K_EXPLORE, K_START
     from conro.core.params import LinkParams
+    from conro.core.rules import hold_table
+    from conro.core.shape import GAIT_NAMES
     from conro.core.tasks import make_task
     from conro.model import configuration
     from conro.model.random_shapes import random_tree
@@ -66,7 +68,11 @@ def one(shape, n, k, seed=1):
     before = rss_bytes()
     from conro.sim.observer import Observer
 
-    world = make_world(cfg, params=params, seed=seed, observer=Observer(notes=()))
+    # Every behaviour is `hold` here: a snake walks while its START still travels, and the
+    # joints' events are not the negotiation's (print_walking reports walking).
+    world = make_world(
+        cfg, params=params, seed=seed, observer=Observer(notes=()), rules=hold_table(GAIT_NAMES)
+    )
     settle = 2.5 * period
     rng = random.Random(seed)
     initiators = rng.sample(cfg.modules, k)
