@@ -50,7 +50,15 @@ def storms(draw):
             max_size=6,
         )
     )
-    return cfg, seed, sorted(steps, key=lambda s: s[1])
+    # One hand: changes come at least a second apart (FEATURE needs a change to be visible
+    # to probing; a connector that leaves one partner and meets another at the very same
+    # instant is not, see docs/protocol.md).  Negotiations still take longer than that.
+    spaced, last = [], -1.0
+    for what, t, pick in sorted(steps, key=lambda s: s[1]):
+        t = max(t, last + 1.0)
+        spaced.append((what, t, pick))
+        last = t
+    return cfg, seed, spaced
 
 
 def apply_storm(world, cfg, steps):

@@ -86,7 +86,7 @@ def summary(result, console):
 def run(args):
     _check_outputs(args)
     try:
-        load_scenario(args.scenario)  # refuse bad input before any progress bar appears
+        loaded = load_scenario(args.scenario)  # refuse bad input before anything runs
     except ScenarioError as e:
         raise UsageError(str(e)) from None
     console = Console()
@@ -103,7 +103,7 @@ def run(args):
         def progress(t, until):
             bar.update(job, completed=t / until, t=f"{t:.1f} of {until:g} s")
 
-        result = run_scenario(args.scenario, trace=args.trace is not None, progress=progress)
+        result = run_scenario(loaded, trace=args.trace is not None, progress=progress)
     summary(result, console)
     if args.out:
         write_atomic(args.out, result.to_json())

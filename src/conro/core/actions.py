@@ -22,19 +22,10 @@ DOCK = 6
 UNDOCK = 7
 NOTE = 8
 
-OP_NAMES = {
-    LINE: "line",
-    SEND: "send",
-    PROBE: "probe",
-    TIMER: "timer",
-    JOINT: "joint",
-    DOCK: "dock",
-    UNDOCK: "undock",
-    NOTE: "note",
-}
 
 # Timer keys: key = token * 8 + slot.  Slots 0..3 belong to the link layer of connector
-# 0..3, slot 4 is the probing tick.  The token lets the controller ignore a timer it
+# 0..3, slot 4 is the probing tick, 5 the behaviour, 6 the root's SYNC, 7 a plan's step.
+# The token lets the controller ignore a timer it
 # has since replaced, so the host never needs to cancel anything.
 SLOT_PROBE = 4
 SLOTS = 8

@@ -132,8 +132,8 @@ class Controller:
         """task: (task code, priority), or for reconfigure (code, priority, steps, then):
         see tasks.py and plan.py."""
         out = self._out = [(NOTE, "task", task[:2])]
-        self._neg().give(now, task[0], task[1], out)
-        if len(task) > 2 and task[2]:
+        taken = self._neg().give(now, task[0], task[1], out)
+        if taken and len(task) > 2 and task[2]:
             self._plan().begin(now, task[2], task[3], task[1], out)
         return out
 

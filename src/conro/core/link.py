@@ -38,13 +38,13 @@ ACKW = 3  # sender: line dropped, frame going out after T3, waiting for the line
 ANS = 4  # receiver: answered High, waiting for the frame (T2)
 BACKOFF = 5  # sender: a try failed; waits a random time before the next
 
-STATE_NAMES = ("idle", "req", "", "ackw", "ans", "backoff")
 
 # Offsets in Link.b of the per-connector bytes (the state is at offset 0).
 _LV = 4
 _TX = 8
 _RX = 12
-_TR = 16
+_TR = 16  # tries of the frame we send
+_RT = 20  # receptions in a row that timed out (T2)
 
 MAX_TRIES = 16  # 0.3 loss loses a message this often: 4e-9
 
@@ -69,17 +69,17 @@ class Link:
         "b",
         "token",
         "queue",
-        "bytes_sent",
         "t",
     )
 
     def __init__(self, up, params):
         self.up = up
         self.p = params
-        # One byte array holds the five per-connector bytes (state, incoming line level,
-        # send sequence, last received tag, tries) and one float array the two times, so
+        # One byte array holds the six per-connector bytes (state, incoming line level,
+        # send sequence, last received tag, send tries, receive tries) and one float array
+        # the two times, so
         # that a module's link layer costs a few hundred bytes.
-        b = bytearray(20)
+        b = bytearray(24)
         for c in range(4):
             b[_TX + c] = 2  # bit 0: sequence bit; bit 1: the next frame is fresh
             b[_RX + c] = 255  # seq | fresh << 1 of the last frame delivered up; none yet
@@ -89,7 +89,6 @@ class Link:
         # local times: [c] when the latest timer fires, [4 + c] when our frame's last byte
         # leaves
         self.t = array("d", (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0))
-        self.bytes_sent = 0  # every frame put on the wire, repeats included
 
     # -- helpers -----------------------------------------------------------------------
     def busy_mask(self):
@@ -185,7 +184,6 @@ class Link:
         tx = self.b[_TX + c]
         frame = encode_frame(kind, tx & 1, payload, tx >> 1)
         self.b[c] = ACKW
-        self.bytes_sent += len(frame)
         out.append((LINE, c, 0))
         out.append((SEND, c, frame))
         end = now + p.t3 + p.frame_time(len(frame))
@@ -204,7 +202,7 @@ class Link:
         kind, seq, fresh, payload = got
         self.up.link_evidence(now, c)
         if self.b[c] == ANS:
-            self.b[_TR + c] = 0
+            self.b[_RT + c] = 0
             out.append((LINE, c, 0))  # acknowledge
             self.token[c] = (self.token[c] + 1) & 0xFFFF
             self._idle(now, out, c)
@@ -242,14 +240,14 @@ class Link:
             self._timer(now, out, c, wait)
         elif st == ANS:  # T2: the data never came
             out.append((LINE, c, 0))
-            n = self.b[_TR + c] + 1
+            n = self.b[_RT + c] + 1
             if n >= MAX_TRIES and self.b[_LV + c]:
                 # A line held High that never brings data: the neighbour is not working.
                 self.b[c] = IDLE
                 self.drop_queue(c)
                 self.up.link_absent(now, c)
                 return
-            self.b[_TR + c] = n
+            self.b[_RT + c] = n
             # If the neighbour's line is still High it may be answering us in turn: wait a
             # random moment before answering it again, or the two could answer forever.
             self.b[c] = BACKOFF
@@ -265,5 +263,7 @@ class Link:
         self.token[c] = (self.token[c] + 1) & 0xFFFF
         self.b[_LV + c] = 0
         self.drop_queue(c)
-        self.b[_TX + c] = 2
+        # Keep the sequence bit: the neighbour may not have noticed the break, and the fresh
+        # bit alone would not tell our next frame from the last one it took.
+        self.b[_TX + c] = (self.b[_TX + c] & 1) | 2
         self.b[_RX + c] = 255

@@ -69,6 +69,7 @@ def encode_echo(key, info, counts, flags, role):
     lateral = lateral if lateral < 65535 else 65535
     spines = spines if spines < 255 else 255
     pieces = pieces if pieces < 255 else 255
+    seg = 0 if role[2] < 0 else role[2] if role[2] < 65535 else 65535
     return struct.pack(
         _ECHO,
         key[0] + _OFF,
@@ -84,7 +85,7 @@ def encode_echo(key, info, counts, flags, role):
         flags,
         role[0],
         role[1],
-        role[2],
+        seg,
     )
 
 
@@ -97,6 +98,8 @@ def decode_echo(b):
 
 
 def encode_start(task, key, info, total, depth, gait, role, axial, lead):
+    seg = 0 if role[2] < 0 else role[2] if role[2] < 65535 else 65535
+    index = role[3] if -32768 <= role[3] <= 32767 else (32767 if role[3] > 0 else -32768)
     return struct.pack(
         _START,
         task,
@@ -109,8 +112,8 @@ def encode_start(task, key, info, total, depth, gait, role, axial, lead):
         gait,
         role[0],
         role[1],
-        role[2],
-        role[3],
+        seg,
+        index,
         axial,
         lead,
         0.0,

@@ -46,6 +46,7 @@ from .messages import (
     encode_sync,
 )
 from .shape import (
+    G_BUTTERFLY,
     ROLE_NONE,
     ROLE_SPINE,
     axial_step,
@@ -61,7 +62,6 @@ ACTIVE = 1  # in a tree, waiting for answers from its connectors
 ECHOED = 2  # reported to the parent, waiting for START
 DONE = 3  # START received (or sent, by the root): the component agreed
 
-STATE_NAMES = ("idle", "active", "echoed", "done")
 
 SLOT_SYNC = 6
 SYNC_PERIOD = 10.0  # local seconds between two re-synchronisations from the root
@@ -130,11 +130,13 @@ class Negotiation:
 
     # -- starting a tree ---------------------------------------------------------------
     def give(self, now, task, priority, out):
-        """A task given from outside.  Outranked by the tree we are in: noted, dropped."""
+        """A task given from outside.  Outranked by the tree we are in: noted, dropped.
+        Returns whether the task was taken up."""
         if self.key is not None and priority < self.key[0]:
             out.append((NOTE, "outranked", (task, priority)))
-            return
+            return False
         self.initiate(now, task, priority, out)
+        return True
 
     def initiate(self, now, task, priority, out):
         self.max_epoch += 1
@@ -182,6 +184,14 @@ class Negotiation:
             self._join(now, task, key, c, out)
             return
         bit = 1 << c
+        if key < mine and (c == self.parent or self.sent & bit and not self.waiting & bit):
+            # A worse tree from a connector whose module had settled with us (our parent,
+            # or one that has answered ours): whoever is there now is another module, put
+            # in its place so fast that probing saw no gap.  Negotiate again, as after a
+            # change of topology.
+            self.remote[c] = info | _KNOWN
+            self.initiate(now, self.task, mine[0], out)
+            return
         if key == mine:
             self.remote[c] = info | _KNOWN
         if key == mine and self.waiting & bit:
@@ -279,7 +289,9 @@ class Negotiation:
         self.gait = rules.gait_for(built_in, n, edges, lateral, spines)
         self.total = n
         self.depth = 0
-        self.role = self.found if (self.found is not None and self.gait >= 3) else _NO_ROLE
+        # Roles mean something in a spine with legs (and in a user's gait, which may use them)
+        legged = self.gait >= G_BUTTERFLY
+        self.role = self.found if (self.found is not None and legged) else _NO_ROLE
         self.axial = 0
         # Start together once START has had time to reach the deepest module.
         wave = (height + 1) * self.ctl.hop_time(START_SIZE)
@@ -301,7 +313,8 @@ class Negotiation:
 
     def _send_start(self, now, c, out):
         r = self.remote[c]
-        child = role_from_parent(self.role, c, r & 3, r >> 2 & 1) if self.gait >= 3 else _NO_ROLE
+        role = self.role
+        child = role_from_parent(role, c, r & 3, r >> 2 & 1) if self.gait >= G_BUTTERFLY else role
         msg = encode_start(
             self.task,
             self.key,

@@ -8,7 +8,7 @@ import math
 
 # Probing pulses leave every PULSE_FRACTION of a monitoring period, so that a live
 # neighbour always shows evidence inside any one period even when clocks drift; see
-# docs/probing.md for the detection bound this buys (at most 1.8 periods without loss).
+# docs/protocol.md for the detection bound this buys (1.8 periods and T1 without loss).
 PULSE_FRACTION = 0.8
 
 # Silence only makes a connector suspect; a handshake then settles it (nobody answers

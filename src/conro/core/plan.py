@@ -25,7 +25,6 @@ K_PLAN = 7
 K_PLAN_DONE = 8
 DO_UNDOCK = 0
 DO_DOCK = 1
-MAX_HOPS = 16
 SLOT_PLAN = 7
 STEP_TIMEOUT = 30.0  # local seconds for a step to be confirmed before the plan is given up
 

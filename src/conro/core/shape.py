@@ -127,8 +127,10 @@ def role_from_parent(parent_role, parent_conn, my_conn, i_am_spine):
             return (ROLE_LEG, 0 if parent_conn == L else 1, 1, index)
         return (ROLE_END, 1 if parent_conn == F else 0, 1, index)
     if role == ROLE_LEG or role == ROLE_END:
-        # Towards the spine (through the parent's b) the segment number falls, else rises.
-        return (role, side, seg - 1 if parent_conn == B else seg + 1, index)
+        # Legs and necks run outwards through f, tails (ends behind the spine) through b:
+        # towards the spine the segment number falls, outwards it rises.
+        inwards = F if role == ROLE_END and side == 0 else B
+        return (role, side, seg - 1 if parent_conn == inwards else seg + 1, index)
     return (ROLE_NONE, 0, 0, 0)
 
 

@@ -19,7 +19,7 @@ from ..model import ConfigurationError, configuration, parse_link
 from ..rules import RulesError, default_rules, load_rules
 from ..rules.yaml_errors import yaml_problem
 from .errors import ScenarioError
-from .schema import Scenario
+from .schema import Robot, Scenario
 
 DO = {"dock": DO_DOCK, "undock": DO_UNDOCK}
 
@@ -48,7 +48,11 @@ def _source(source):
     """(where, base folder, data) from a path, a YAML string or a dict."""
     if isinstance(source, dict):
         return "<scenario>", Path.cwd(), source
-    if isinstance(source, Path) or (isinstance(source, str) and "\n" not in source):
+    if isinstance(source, Path) or (
+        isinstance(source, str)
+        and "\n" not in source
+        and (source.endswith((".yaml", ".yml")) or Path(source).exists())
+    ):
         path = Path(source)
         try:
             text = path.read_text(encoding="utf-8")
@@ -71,12 +75,18 @@ def _source(source):
 def load_scenario(source):
     where, base, data = _source(source)
     try:
+        if isinstance(data.get("robot"), dict):  # report the explicit form's own errors
+            Robot.model_validate(data["robot"])
         model = Scenario.model_validate(data)
     except ValidationError as e:
         err = e.errors()[0]
         loc = [p for p in err["loc"] if p not in ("str", "Robot")]  # union branch names
+        if e.title == "Robot":
+            loc = ["robot", *loc]
         msg = err["msg"].removeprefix("Value error, ")
         raise ScenarioError(where, _key_path(loc), msg) from None
+    if model.physics:
+        raise ScenarioError(where, "physics", "the MuJoCo backend is not part of this version yet")
     spec = model.robot if isinstance(model.robot, str) else model.robot.model_dump()
     try:
         robot = configuration(spec)
@@ -95,9 +105,15 @@ def load_scenario(source):
         except RulesError as e:
             raise ScenarioError(where, "rules", str(e)) from None
     events = _replay(where, model, robot, rules)
+    known = set(robot.modules) | {e.add.module for e in model.events if e.add is not None}
     for i, ex in enumerate(model.expect):
         if ex.at > model.until:
             raise ScenarioError(where, f"expect[{i}].at", f"{ex.at} is after until {model.until}")
+        for name in ex.component:
+            if name not in known:
+                raise ScenarioError(where, f"expect[{i}].component", f"no module {name!r}")
+        if ex.task is not None and ex.task not in ("move", "stop", "reconfigure"):
+            raise ScenarioError(where, f"expect[{i}].task", f"unknown task {ex.task!r}")
         if ex.gait is not None and ex.gait not in rules.gaits:
             raise ScenarioError(where, f"expect[{i}].gait", f"unknown gait {ex.gait!r}")
     return Loaded(where, base, model, robot, params, rules, events)
@@ -178,7 +194,8 @@ def _replay(where, model, robot, rules):
                     _alive(where, cfg, failed, name, key, ev.at)
                 cfg = cfg.with_link(link)
             elif kind == "remove":
-                _alive(where, cfg, failed, value, key, ev.at)
+                if value not in cfg:  # a failed module may be taken away too
+                    raise ScenarioError(where, key, f"no module {value!r} at time {ev.at}")
                 cfg = cfg.without_module(value)
                 failed.discard(value)
             elif kind == "add":

@@ -8,8 +8,7 @@ from ..sim.build import link_ports
 from ..sim.observer import Observer
 from ..sim.world import World
 from .epochs import EpochLog, components, describe
-from .errors import ScenarioError
-from .load import load_scenario
+from .load import Loaded, load_scenario
 
 STEPS = 200  # progress reports per run
 
@@ -38,7 +37,8 @@ class Result:
                 "by_kind": {kind_name(k): kinds[k] for k in sorted(kinds)},
             },
             "epochs": self.epochs,
-            "expect": self.checks,
+            # `seen` (what a failed check found) is for the command line, not the file
+            "expect": [{k: v for k, v in c.items() if k != "seen"} for c in self.checks],
         }
 
     def to_json(self):
@@ -121,16 +121,13 @@ def _expectations(world, loaded, checks):
 
 
 def run_scenario(source, trace=False, progress=None):
-    """Run a scenario (a path, a YAML string or a dict); returns its Result.
+    """Run a scenario (a path, a YAML string, a dict, or what load_scenario returned);
+    returns its Result.
 
     Raises ScenarioError before anything runs if the scenario is not valid.
     progress: called as progress(simulated time, until) while the run goes on.
     """
-    loaded = load_scenario(source)
-    if loaded.model.physics:
-        raise ScenarioError(
-            loaded.where, "physics", "the MuJoCo backend is not part of this version yet"
-        )
+    loaded = source if isinstance(source, Loaded) else load_scenario(source)
     robot = loaded.robot
     world = World(
         robot.modules,
@@ -149,8 +146,6 @@ def run_scenario(source, trace=False, progress=None):
         world.run(until * k / STEPS)
         if progress is not None:
             progress(world.engine.now, until)
-    for c in checks:
-        c.pop("seen", None) if c["ok"] else None
     epochs = log.finish(until)
     return Result(loaded, world, epochs, checks, log.drawings)
 

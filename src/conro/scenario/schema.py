@@ -63,15 +63,17 @@ class Task(Strict):
     module: str
     name: Literal["move", "stop", "reconfigure"]
     priority: int = Field(default=0, ge=PRIORITY_MIN, le=PRIORITY_MAX)
-    plan: list[Step] | None = None
-    then: Literal["move", "stop"] = "move"
+    plan: list[Step] | None = Field(default=None, max_length=255)
+    then: Literal["move", "stop"] | None = None
 
     @model_validator(mode="after")
     def _plan_only_for_reconfigure(self):
         if self.name == "reconfigure" and not self.plan:
             raise ValueError("a reconfigure task needs a plan")
-        if self.name != "reconfigure" and self.plan is not None:
-            raise ValueError("only a reconfigure task has a plan")
+        if self.name != "reconfigure" and (self.plan is not None or self.then is not None):
+            raise ValueError("only a reconfigure task has a plan and a `then`")
+        if self.then is None and self.name == "reconfigure":
+            self.then = "move"
         return self
 
 

@@ -117,6 +117,8 @@ class World:
     def _attach(self, a, ca, b, cb):
         pa, pb = self._port(a, ca), self._port(b, cb)
         if self.peer[pa] >= 0 or self.peer[pb] >= 0:
+            if self.peer[pa] == pb:
+                return  # already there (the modules docked it themselves)
             raise ValueError(f"connector already linked: {a}-{b}")
         self.peer[pa] = pb
         self.peer[pb] = pa
@@ -179,7 +181,9 @@ class World:
             a, ca, b, cb = arg
             pa = self._port(a, ca)
             if self.peer[pa] != self._port(b, cb):
-                raise ValueError(f"no link {a}-{b} to detach")
+                # The modules may have undocked it themselves (a plan): nothing to cut.
+                obs.world(t, "moot", (what, arg))
+                return
             self._detach_port(pa)
         elif what == "add":
             name, links = arg
@@ -342,8 +346,11 @@ class World:
         # what exists so far out of its sight (freeze), so that the collections that run
         # between calls stay cheap too.  Garbage made here is freed by reference counting.
         gc.freeze()
-        with gc_paused():
-            return self._run(until)
+        try:
+            with gc_paused():
+                return self._run(until)
+        finally:
+            gc.unfreeze()  # what this run leaves behind is collectable again
 
     def _run(self, until):
         eng = self.engine
