@@ -40,16 +40,6 @@ class Rng:
         self.state = x
         return x
 
-    def below(self, n):
-        """Uniform integer in 0..n-1 (n >= 1), without modulo bias."""
-        if n <= 1:
-            return 0
-        limit = (MASK32 + 1) - ((MASK32 + 1) % n)
-        x = self.next32()
-        while x >= limit:
-            x = self.next32()
-        return x % n
-
     def uniform(self):
         """Float in [0, 1) with 32 bits of resolution."""
         return self.next32() / 4294967296.0
