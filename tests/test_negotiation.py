@@ -138,3 +138,17 @@ def test_every_component_agrees_on_its_best_task_with_one_tree(case):
         members = set(component)
         given_here = [make_task(task, p) for _, name, task, p in tasks if name in members]
         check_component(world, component, given_here)
+
+
+def test_a_task_given_during_a_re_negotiation_is_not_lost():
+    # m6 sees a new module arrive and re-negotiates `move` while `stop` is given at m1:
+    # whatever the tickets, the task given last wins (it has a newer generation).
+    for seed in range(4):
+        for k in range(8):
+            world = negotiate("snake:6", [(0.0, "m1", "move", 0)], settle=SETTLE, seed=seed)
+            t = world.engine.now
+            world.schedule(t, "add", ("X1", [("m6", 3, "X1", 0)]))
+            world.schedule(t + 0.1 * k, "task", ("m1", make_task("stop", 0)))
+            world.run(t + 10.0)
+            tasks = {world.controller(n).task for n in world.names}
+            assert tasks == {make_task("stop", 0)}, (seed, k)

@@ -112,7 +112,7 @@ def report(title, names, links, tasks, seed):
             print("%s none" % names[i])
             continue
         print(
-            "%s task=%d key=%d/%d/%d parent=%d depth=%d total=%d gait=%d role=%s axial=%d "
+            "%s task=%d key=%d/%d/%d/%d parent=%d depth=%d total=%d gait=%d role=%s axial=%d "
             "root=%d state=%d pitch=%d yaw=%d"
             % (
                 names[i],
@@ -120,6 +120,7 @@ def report(title, names, links, tasks, seed):
                 n.key[0],
                 n.key[1],
                 n.key[2],
+                n.key[3],
                 n.parent,
                 n.depth,
                 n.total,

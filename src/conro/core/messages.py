@@ -1,17 +1,18 @@
 """Byte layouts of the negotiation messages (payloads inside a wire.py frame).
 
 Big-endian, packed with struct (MicroPython has it too); a priority travels plus 32768 as
-an unsigned 16-bit number.  The tree key (priority, epoch, ticket) travels whole in every
-message, so that a message of a tree a module has since left is never taken for one of
-its current tree.  `info` is the sender's connector on the link (bits 0-1) and whether the
+an unsigned 16-bit number.  The tree key (priority, generation, epoch, ticket) travels
+whole in every message, so that a message of a tree a module has since left is never taken
+for one of its current tree.  `info` is the sender's connector on the link (bits 0-1) and whether the
 sender is a spine module (bit 2).
 
-    EXPLORE  task B | prio H | epoch I | ticket I | info B                         12 bytes
-    ECHO     prio H | epoch I | ticket I | info B | count I | ends I | height H
-             | lateral H | spines B | pieces B | flags B | role B | side B | seg H  30 bytes
-    START    task B | prio H | epoch I | ticket I | info B | total I | depth I | gait B
-             | role B | side B | seg H | index h | axial i | lead f | age f        39 bytes
-    SYNC     prio H | epoch I | ticket I | age f                                   14 bytes
+    key      prio H | gen I | epoch I | ticket I                                   14 bytes
+    EXPLORE  task B | key | info B                                                 16 bytes
+    ECHO     key | info B | count I | ends I | height H | lateral H | spines B
+             | pieces B | flags B | role B | side B | seg H                        34 bytes
+    START    task B | key | info B | total I | depth I | gait B | role B | side B
+             | seg H | index h | axial i | lead f | age f                          43 bytes
+    SYNC     key | age f                                                           18 bytes
 
 Counts that only need to be compared with small numbers saturate instead of overflowing:
 height (it only sets the start lead, itself capped) and lateral at 65535, spines and pieces
@@ -39,10 +40,10 @@ F_HALF = 1
 F_SPINE = 2
 
 _OFF = 32768
-_EXPLORE = ">BHIIB"
-_ECHO = ">HIIBIIHHBBBBBH"
-_START = ">BHIIBIIBBBHhiff"
-_SYNC = ">HIIf"
+_EXPLORE = ">BHIIIB"
+_ECHO = ">HIIIBIIHHBBBBBH"
+_START = ">BHIIIBIIBBBHhiff"
+_SYNC = ">HIIIf"
 _AGE = ">f"
 _AGE_SIZE = 4
 EXPLORE_SIZE = struct.calcsize(_EXPLORE)
@@ -52,15 +53,15 @@ SYNC_SIZE = struct.calcsize(_SYNC)
 
 
 def encode_explore(task, key, info):
-    return struct.pack(_EXPLORE, task, key[0] + _OFF, key[1], key[2], info)
+    return struct.pack(_EXPLORE, task, key[0] + _OFF, key[1], key[2], key[3], info)
 
 
 def decode_explore(b):
     """(task code, key, info) or None."""
     if len(b) != EXPLORE_SIZE:
         return None
-    task, prio, epoch, ticket, info = struct.unpack(_EXPLORE, b)
-    return task, (prio - _OFF, epoch, ticket), info
+    task, prio, gen, epoch, ticket, info = struct.unpack(_EXPLORE, b)
+    return task, (prio - _OFF, gen, epoch, ticket), info
 
 
 def encode_echo(key, info, counts, flags, role):
@@ -75,6 +76,7 @@ def encode_echo(key, info, counts, flags, role):
         key[0] + _OFF,
         key[1],
         key[2],
+        key[3],
         info,
         count,
         ends,
@@ -94,7 +96,7 @@ def decode_echo(b):
     if len(b) != ECHO_SIZE:
         return None
     v = struct.unpack(_ECHO, b)
-    return (v[0] - _OFF, v[1], v[2]), v[3], v[4:10], v[10], (v[11], v[12], v[13], 0)
+    return (v[0] - _OFF, v[1], v[2], v[3]), v[4], v[5:11], v[11], (v[12], v[13], v[14], 0)
 
 
 def encode_start(task, key, info, total, depth, gait, role, axial, lead):
@@ -106,6 +108,7 @@ def encode_start(task, key, info, total, depth, gait, role, axial, lead):
         key[0] + _OFF,
         key[1],
         key[2],
+        key[3],
         info,
         total,
         depth,
@@ -127,28 +130,28 @@ def decode_start(b):
     v = struct.unpack(_START, b)
     return (
         v[0],
-        (v[1] - _OFF, v[2], v[3]),
-        v[4],
+        (v[1] - _OFF, v[2], v[3], v[4]),
         v[5],
         v[6],
         v[7],
-        (v[8], v[9], v[10], v[11]),
-        v[12],
+        v[8],
+        (v[9], v[10], v[11], v[12]),
         v[13],
         v[14],
+        v[15],
     )
 
 
 def encode_sync(key):
-    return struct.pack(_SYNC, key[0] + _OFF, key[1], key[2], 0.0)
+    return struct.pack(_SYNC, key[0] + _OFF, key[1], key[2], key[3], 0.0)
 
 
 def decode_sync(b):
     """(key, age) or None."""
     if len(b) != SYNC_SIZE:
         return None
-    prio, epoch, ticket, age = struct.unpack(_SYNC, b)
-    return (prio - _OFF, epoch, ticket), age
+    prio, gen, epoch, ticket, age = struct.unpack(_SYNC, b)
+    return (prio - _OFF, gen, epoch, ticket), age
 
 
 def stamp(payload, age):

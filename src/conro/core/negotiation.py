@@ -4,11 +4,13 @@ the module does then.
 Every module that is given a task (or, under FEATURE, notices a change of its connectors
 while it holds one) starts a tree of its own: it draws a key
 
-    key = (priority, epoch, ticket)       compared in that order
+    key = (priority, generation, epoch, ticket)       compared in that order
 
-where epoch is one more than the largest epoch the module has heard of (so that a newer
-negotiation beats an older one of the same priority) and ticket is a 32-bit number from the
-module's own generator (so that two simultaneous initiators of one priority differ without
+where generation is one more than the newest the module has heard of when the task was
+given from outside (so that a newer task beats an older one of the same priority, even one
+that a re-negotiation carries), epoch is one more than the largest epoch it has heard of
+(so that a newer negotiation of the same task beats an older one) and ticket is a 32-bit
+number from the module's own generator (so that two simultaneous initiators differ without
 identifiers).  It sends EXPLORE(key) on every active connector.
 
 A module that hears EXPLORE of a better key than its own joins that tree: the connector it
@@ -78,6 +80,7 @@ class Negotiation:
         "task",
         "key",
         "max_epoch",
+        "max_gen",
         "parent",
         "waiting",
         "sent",
@@ -104,6 +107,7 @@ class Negotiation:
         self.task = 0
         self.key = None
         self.max_epoch = 0
+        self.max_gen = 0  # the newest task generation heard of
         self.parent = -1
         self.waiting = 0  # connectors whose answer is still missing
         self.sent = 0  # connectors that have our EXPLORE of the current key
@@ -135,12 +139,18 @@ class Negotiation:
         if self.key is not None and priority < self.key[0]:
             out.append((NOTE, "outranked", (task, priority)))
             return False
-        self.initiate(now, task, priority, out)
+        # A task given now supersedes every task given before it at its priority, even one
+        # that a re-negotiation elsewhere carries with a newer epoch: a new generation.
+        self.max_gen += 1
+        self.initiate(now, task, priority, out, self.max_gen)
         return True
 
-    def initiate(self, now, task, priority, out):
+    def initiate(self, now, task, priority, out, gen=None):
+        """A tree of our own; gen None: the generation of the task we hold (FEATURE)."""
         self.max_epoch += 1
-        key = (priority, self.max_epoch, self.ctl.rng.next32())
+        if gen is None:
+            gen = self.key[1] if self.key is not None else 0
+        key = (priority, gen, self.max_epoch, self.ctl.rng.next32())
         self._join(now, task, key, -1, out)
 
     def _info(self, c):
@@ -176,8 +186,10 @@ class Negotiation:
 
     # -- messages ----------------------------------------------------------------------
     def on_explore(self, now, c, task, key, info, out):
-        if key[1] > self.max_epoch:
-            self.max_epoch = key[1]
+        if key[2] > self.max_epoch:
+            self.max_epoch = key[2]
+        if key[1] > self.max_gen:
+            self.max_gen = key[1]
         mine = self.key
         if mine is None or key > mine:
             self.remote[c] = info | _KNOWN
