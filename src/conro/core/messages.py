@@ -3,8 +3,8 @@
 Big-endian, packed with struct (MicroPython has it too); a priority travels plus 32768 as
 an unsigned 16-bit number.  The tree key (priority, generation, epoch, ticket) travels
 whole in every message, so that a message of a tree a module has since left is never taken
-for one of its current tree.  `info` is the sender's connector on the link (bits 0-1) and whether the
-sender is a spine module (bit 2).
+for one of its current tree.  `info` is the sender's connector on the link (bits 0-1) and
+whether the sender is a spine module (bit 2).
 
     key      prio H | gen I | epoch I | ticket I                                   14 bytes
     EXPLORE  task B | key | info B                                                 16 bytes
