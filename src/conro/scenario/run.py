@@ -142,10 +142,13 @@ def run_scenario(source, trace=False, progress=None):
     checks = []
     _expectations(world, loaded, checks)
     until = loaded.model.until
-    for k in range(1, STEPS + 1):
-        world.run(until * k / STEPS)
-        if progress is not None:
-            progress(world.engine.now, until)
+    try:
+        for k in range(1, STEPS + 1):
+            world.run(until * k / STEPS)
+            if progress is not None:
+                progress(world.engine.now, until)
+    finally:
+        world.release()
     epochs = log.finish(until)
     return Result(loaded, world, epochs, checks, log.drawings)
 

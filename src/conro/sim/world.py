@@ -344,13 +344,15 @@ class World:
         # The loop makes no reference cycles, while a collection would traverse every
         # module's state again and again: pause the cyclic collector meanwhile, and move
         # what exists so far out of its sight (freeze), so that the collections that run
-        # between calls stay cheap too.  Garbage made here is freed by reference counting.
+        # between calls stay cheap too.  Garbage made here is freed by reference counting;
+        # release() hands the world back to the collector when it is no longer needed.
         gc.freeze()
-        try:
-            with gc_paused():
-                return self._run(until)
-        finally:
-            gc.unfreeze()  # what this run leaves behind is collectable again
+        with gc_paused():
+            return self._run(until)
+
+    def release(self):
+        """Let the cyclic collector see this world again (call when done with it)."""
+        gc.unfreeze()
 
     def _run(self, until):
         eng = self.engine
