@@ -262,3 +262,14 @@ def test_bad_scenario_is_refused_with_exit_2_naming_the_key(text, key, tmp_path,
 def test_bad_scenario_raises_scenario_error_from_the_api():
     with pytest.raises(ScenarioError, match="until"):
         run_scenario({"name": "x", "robot": "snake:2"})
+
+
+@pytest.mark.parametrize("name", PAPER)
+def test_experiment_still_holds_with_heavy_loss(name):
+    # SPEC section 4: the robot must still converge with loss up to 0.3.
+    import yaml
+
+    source = yaml.safe_load((SCENARIOS / name).read_text())
+    source["link"] = {"loss": 0.3}
+    result = run_scenario(source)
+    assert result.ok, [c for c in result.checks if not c["ok"]]

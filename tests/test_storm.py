@@ -118,3 +118,25 @@ def test_after_a_storm_every_component_agrees_and_runs_its_gait(case):
         assert len({n.key for n in negs}) == 1, f"{names}: several trees"
         assert {n.task for n in negs} == {make_task("move")[0]}
         assert {GAITS[n.gait] for n in negs} == {classify(live, names)}, names
+
+
+@settings(max_examples=20, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(storms())
+def test_storms_under_heavy_loss_settle_too(case):
+    from conro.core.params import LinkParams
+
+    cfg, seed, steps = case
+    world = make_world(cfg, seed=seed, params=LinkParams(loss=0.3))
+    for name in cfg.modules:
+        world.schedule(0.5, "task", (name, make_task("move")))
+    last = apply_storm(world, cfg, steps)
+    world.run(last + 3 * SETTLE_AFTER)
+    live = live_configuration(world)
+    for comp in components(world):
+        names = [world.names[i] for i in comp]
+        negs = [world.ctl[i].neg for i in comp]
+        if all(n is None or not n.task for n in negs):
+            continue
+        assert all(n is not None and n.state == DONE for n in negs), f"{names} not agreed"
+        assert len({n.key for n in negs}) == 1, f"{names}: several trees"
+        assert {GAITS[n.gait] for n in negs} == {classify(live, names)}, names
