@@ -142,7 +142,7 @@ def test_stop_holds_every_joint_straight():
 def test_negotiation_and_behaviour_selection_use_o_n_messages(kind):
     for n in (10, 100, 1000):
         cfg = configuration(f"snake:{n}") if kind == "snake" else random_tree(n, n)
-        world = walk(cfg, seconds=0.0 if n < 1000 else 0.0, seed=2)
+        world = walk(cfg, seconds=0.0, seed=2)
         world.run(world.engine.now + 3 * n * 0.05 + 2.0)  # until the START wave is through
         assert all(c.neg is not None and c.neg.state == DONE for c in world.ctl)
         sent = sum(v for k, v in world.frames_by_kind.items() if k in (K_EXPLORE, K_ECHO, K_START))

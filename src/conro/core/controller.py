@@ -96,7 +96,7 @@ class Controller:
 
     # -- events from the host --------------------------------------------------------------
     def start(self, now):
-        return self._tick(now)
+        return self.on_timer(now, self.prober.tick_key)  # the first probing tick
 
     def on_timer(self, now, key):
         pr = self.prober
@@ -180,12 +180,6 @@ class Controller:
         return link
 
     # -- probing ------------------------------------------------------------------------
-    def _tick(self, now):
-        pr = self.prober
-        link = self.link
-        seen, acts = pr.tick(now, 0 if link is None else link.busy_mask())
-        return acts if seen == pr.topo else self._tick_changed(now, seen, acts)
-
     def _tick_changed(self, now, seen, acts):
         """CheckTopology saw something new: suspect the silent, take in the new."""
         pr = self.prober

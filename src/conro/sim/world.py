@@ -318,6 +318,7 @@ class World:
             self._draining = False
 
     def _pulse(self, i, t, mask):
+        """Pulses of a PROBE action outside the tick's fast path (written out in _run)."""
         peer = self.peer
         alive = self.alive
         base = i * 4
@@ -376,7 +377,8 @@ class World:
                     continue
                 acts = ctl[i].on_timer(t * rate[i], a)
                 # The probing tick's usual answer, the cached tuple (PROBE, TIMER), is
-                # handled inline (every other answer is a list).
+                # handled inline (every other answer is a list).  The pulse loop below is
+                # _pulse written out: calling it costs 6-15 % of a probing run.
                 if acts.__class__ is tuple and len(acts) == 2:
                     mask = acts[0][1]
                     base = i * 4
