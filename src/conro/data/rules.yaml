@@ -24,26 +24,26 @@ behaviours:
     pitch: [0, 28, 40, 28, 0, -28, -40, -28]
     yaw: [0]
 
-  stroke-left:          # butterfly: lift, sweep back, lower, return
-    period: 2.0
-    pitch: [30, 30, 0, 0]
+  stroke-left:          # butterfly: lift, sweep back, press down, return (pressing
+    period: 2.0         # below straight is what lifts the body off the floor: physics)
+    pitch: [25, 25, -25, -25]
     yaw: [25, -25, -25, 25]
   stroke-right:
     period: 2.0
-    pitch: [30, 30, 0, 0]
+    pitch: [25, 25, -25, -25]
     yaw: [-25, 25, 25, -25]
   stem:                 # butterfly: the stem follows the stroke with a small wave
     period: 2.0
     pitch: [0, 10, 0, -10]
     yaw: [0]
 
-  step-left:            # a leg's step: lift and swing forward, put down and push back
+  step-left:            # a leg's step: lift and swing forward, press down and push back
     period: 1.6
-    pitch: [35, 35, 0, 0, 0, 0]
+    pitch: [25, 25, -25, -25, -25, -25]
     yaw: [-20, 20, 20, 7, -7, -20]
   step-right:
     period: 1.6
-    pitch: [35, 35, 0, 0, 0, 0]
+    pitch: [25, 25, -25, -25, -25, -25]
     yaw: [20, -20, -20, -7, 7, 20]
   spine-sway:           # the spine sways with the stepping legs
     period: 1.6

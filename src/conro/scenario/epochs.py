@@ -88,7 +88,7 @@ class EpochLog:
             entry["messages"] = sum(
                 world.sent_by[i] - (before[i] if i < len(before) else 0) for i in comp
             )
-            entry["displacement_m"] = None
+            entry.update(world.motion(comp, self.start, t, entry["converged_at"]))
             comps.append(entry)
         self.epochs.append({"start": round(self.start, 6), "end": round(t, 6), "components": comps})
         self.drawings.append(_drawing(world))

@@ -27,7 +27,7 @@ DO = {"dock": DO_DOCK, "undock": DO_UNDOCK}
 class Loaded:
     """A checked scenario, ready to run."""
 
-    def __init__(self, where, base, model, robot, params, rules, events):
+    def __init__(self, where, base, model, robot, params, rules, events, physics=None):
         self.where = where  # the file (or "<scenario>") for messages
         self.base = base  # the folder relative paths are taken from
         self.model = model
@@ -35,6 +35,7 @@ class Loaded:
         self.params = params
         self.rules = rules
         self.events = events  # [(at, index, kind, value)] in time order
+        self.physics = physics  # a physics ModuleModel, or None for the simulator
 
 
 def _key_path(loc):
@@ -85,8 +86,7 @@ def load_scenario(source):
             loc = ["robot", *loc]
         msg = err["msg"].removeprefix("Value error, ")
         raise ScenarioError(where, _key_path(loc), msg) from None
-    if model.physics:
-        raise ScenarioError(where, "physics", "the MuJoCo backend is not part of this version yet")
+    physics = _physics(where, model.physics)
     spec = model.robot if isinstance(model.robot, str) else model.robot.model_dump()
     try:
         robot = configuration(spec)
@@ -116,7 +116,31 @@ def load_scenario(source):
             raise ScenarioError(where, f"expect[{i}].task", f"unknown task {ex.task!r}")
         if ex.gait is not None and ex.gait not in rules.gaits:
             raise ScenarioError(where, f"expect[{i}].gait", f"unknown gait {ex.gait!r}")
-    return Loaded(where, base, model, robot, params, rules, events)
+    return Loaded(where, base, model, robot, params, rules, events, physics)
+
+
+def _physics(where, given):
+    """The physics parameter table the scenario asks for (None: no physics)."""
+    if given is False:
+        return None
+    from ..physics.model import DEFAULTS, ModuleModel
+
+    overrides = {} if given is True else given
+    for key in overrides:
+        if key not in DEFAULTS:
+            known = ", ".join(sorted(DEFAULTS))
+            raise ScenarioError(
+                where, f"physics.{key}", f"unknown physics parameter (known: {known})"
+            )
+    for key, value in overrides.items():
+        try:
+            ModuleModel(**{key: value})
+        except ValueError as e:
+            raise ScenarioError(where, f"physics.{key}", str(e)) from None
+    try:
+        return ModuleModel(**overrides)
+    except ValueError as e:
+        raise ScenarioError(where, "physics", str(e)) from None
 
 
 def follow(cfg, start, hops):

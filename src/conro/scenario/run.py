@@ -14,8 +14,9 @@ STEPS = 200  # progress reports per run
 
 
 class Result:
-    def __init__(self, loaded, world, epochs, checks, drawings):
+    def __init__(self, loaded, world, epochs, checks, drawings, physics=None):
         self.loaded = loaded
+        self.physics = physics  # the physics ModuleModel of the run, or None
         self.world = world
         self.epochs = epochs
         self.checks = checks
@@ -28,7 +29,7 @@ class Result:
     def to_dict(self):
         m = self.loaded.model
         kinds = self.world.frames_by_kind
-        return {
+        out = {
             "scenario": m.name,
             "seed": m.seed,
             "until": m.until,
@@ -40,6 +41,12 @@ class Result:
             # `seen` (what a failed check found) is for the command line, not the file
             "expect": [{k: v for k, v in c.items() if k != "seen"} for c in self.checks],
         }
+        if self.physics is not None:
+            out["physics"] = {
+                "parameters": self.physics.values,
+                "warnings": self.world.warnings(),
+            }
+        return out
 
     def to_json(self):
         return json.dumps(self.to_dict(), indent=2) + "\n"
@@ -120,23 +127,46 @@ def _expectations(world, loaded, checks):
         world.schedule(ex.at, "call", look)
 
 
-def run_scenario(source, trace=False, progress=None):
+def _world(loaded, trace, physics):
+    robot = loaded.robot
+    kw = dict(
+        seed=loaded.model.seed,
+        observer=Observer(frames=trace, notes=None if trace else _KEPT),
+        rules=loaded.rules,
+    )
+    links = [link_ports(link) for link in robot.iter_links()]
+    if physics is None:
+        return World(robot.modules, links, loaded.params, **kw)
+    from ..physics.world import PhysicsWorld
+
+    extra = [value.module for _, _, kind, value in loaded.events if kind == "add"]
+    return PhysicsWorld(robot.modules, links, loaded.params, model=physics, extra=extra, **kw)
+
+
+def run_scenario(source, trace=False, progress=None, physics=None, video=None):
     """Run a scenario (a path, a YAML string, a dict, or what load_scenario returned);
     returns its Result.
 
     Raises ScenarioError before anything runs if the scenario is not valid.
     progress: called as progress(simulated time, until) while the run goes on.
+    physics: True (or a physics ModuleModel) runs on the MuJoCo backend whatever the file
+    says; video: a .mp4 or .gif path to render the run to (implies physics).
     """
     loaded = source if isinstance(source, Loaded) else load_scenario(source)
-    robot = loaded.robot
-    world = World(
-        robot.modules,
-        (link_ports(link) for link in robot.iter_links()),
-        loaded.params,
-        seed=loaded.model.seed,
-        observer=Observer(frames=trace, notes=None if trace else _KEPT),
-        rules=loaded.rules,
-    )
+    if physics is True or (physics is None and video is not None):
+        physics = loaded.physics
+        if physics is None:
+            from ..physics.model import ModuleModel
+
+            physics = ModuleModel()
+    elif physics is None or physics is False:
+        physics = loaded.physics
+    world = _world(loaded, trace, physics)
+    recorder = None
+    if video is not None:
+        from ..physics.video import Recorder
+
+        recorder = Recorder(world, video)
     log = EpochLog(world, loaded.rules)
     _schedule(world, loaded)
     checks = []
@@ -150,7 +180,9 @@ def run_scenario(source, trace=False, progress=None):
     finally:
         world.release()
     epochs = log.finish(until)
-    return Result(loaded, world, epochs, checks, log.drawings)
+    if recorder is not None:
+        recorder.write()
+    return Result(loaded, world, epochs, checks, log.drawings, physics)
 
 
 # Without --trace, keep only the notes a reader of the result wants to look up.

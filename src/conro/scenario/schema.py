@@ -123,7 +123,7 @@ class Scenario(Strict):
     seed: int = Field(default=0, ge=0)
     robot: str | Robot
     link: Link = Link()
-    physics: bool = False
+    physics: bool | dict[str, float] = False  # true, or physics parameters to change
     rules: str | None = None
     until: float = Field(gt=0)
     events: list[Event] = []

@@ -246,23 +246,37 @@ class World:
             elif op == _NOTE:
                 self.obs.note(t, i, a, b)
             elif op == _JOINT:
-                self.obs.joint(t, i, a, b)
+                self._joint(i, t, a, b)
             elif op == _DOCK or op == _UNDOCK:
                 self._dock(i, t, a, op == _DOCK)
         if self._edges and not self._draining:
             self._drain(t)
 
+    def _joint(self, i, t, joint, step):
+        """A JOINT action: the simulator has no bodies, so it is only observed."""
+        self.obs.joint(t, i, joint, step)
+
+    def _dock_partner(self, i, c):
+        """(module, connector) that connector c of module i can dock with now, or None.
+
+        The simulator has no geometry: `contacts` (from a plan's `to:`) stands for the
+        docking guidance.  The physics host overrides this with a capture range."""
+        other = self.contacts.get((self.names[i], c))
+        if other is None:
+            return None
+        j = self.index.get(other[0])
+        return None if j is None else (j, other[1])
+
     def _dock(self, i, t, c, dock):
         """Carry out a module's DOCK or UNDOCK on connector c; report after DOCK_TIME."""
         port = i * 4 + c
         if dock:
-            other = self.contacts.get((self.names[i], c))
             ok = False
-            if other is not None and self.peer[port] < 0:
-                j, cj = self.index.get(other[0]), other[1]
+            partner = self._dock_partner(i, c) if self.peer[port] < 0 else None
+            if partner is not None:
+                j, cj = partner
                 if (
-                    j is not None
-                    and self.present[j]
+                    self.present[j]
                     and self.alive[j]
                     and self.peer[j * 4 + cj] < 0
                     and (c == 0) != (cj == 0)  # one male connector, one back connector
@@ -281,6 +295,10 @@ class World:
             self._detach_port(port)
         self.obs.note(t, i, "dock" if dock else "undock", (c, ok))
         self.engine.at(t + DOCK_TIME, EV_DOCK, i, c, ok)
+
+    def motion(self, comp, start, end, converged_at):
+        """Result fields on how a component (module numbers) moved from start to end."""
+        return {"displacement_m": None}
 
     def _send(self, i, t, c, frame):
         self.frames_sent += 1

@@ -1,0 +1,106 @@
+"""The MuJoCo model of a robot: every module that the run can ever have, a floor, servos,
+and one weld per male connector (switched on and retargeted at run time).
+
+Modules collide with the floor only: neighbours touch at their connectors, and pieces
+that meet are joined by welds, so module-module contact would only cost time.
+"""
+
+import math
+
+from ..core.ports import MALES
+from .geometry import front_offset, yaw_quat
+
+PARK = 50.0  # modules that are not (or no longer) in the robot wait out here
+
+
+def body(k):
+    return f"mod{k}"
+
+
+def front(k):
+    return f"mod{k}f"
+
+
+def weld(k, c):
+    return f"w{k}_{c}"
+
+
+def _v(*xs):
+    return " ".join(f"{x:.6g}" for x in xs)
+
+
+def build_xml(mm, poses, count):
+    """MJCF text for `count` modules; `poses[k]` is (position, yaw) or None (parked)."""
+    hl, w, h = mm.half_length, mm.width, mm.height
+    rng = math.radians(mm.joint_range)
+    ts = mm.timestep
+    stiff = _v(2 * ts, 1)
+    out = [
+        '<mujoco model="conro">',
+        '<compiler angle="radian" autolimits="true"/>',
+        f'<option timestep="{ts:.6g}" integrator="implicitfast" cone="elliptic"/>',
+        '<visual><global offwidth="1280" offheight="720"/><quality shadowsize="0"/>'
+        '<headlight ambient=".45 .45 .45" diffuse=".6 .6 .6"/></visual>',
+        "<asset>",
+        '<texture name="grid" type="2d" builtin="checker" width="256" height="256"'
+        ' rgb1=".82 .84 .86" rgb2=".72 .74 .77"/>',
+        '<material name="floor" texture="grid" texrepeat="10 10"/>',
+        '<material name="back" rgba=".15 .35 .7 1"/>',
+        '<material name="front" rgba=".95 .6 .15 1"/>',
+        '<material name="joint" rgba=".2 .2 .2 1"/>',
+        "</asset>",
+        "<default>",
+        f'<geom contype="1" conaffinity="2" friction="{mm.friction:.6g} 0.005 0.0001"'
+        f' solref="{stiff}"/>',
+        f'<joint armature="{mm.armature:.6g}" damping="{mm.joint_damping:.6g}"'
+        f' range="{-rng:.6g} {rng:.6g}"/>',
+        "</default>",
+        "<worldbody>",
+        '<geom name="floor" type="plane" size="0 0 1" material="floor" contype="2"'
+        ' conaffinity="1"/>',
+    ]
+    jx = front_offset(mm)[0]
+    for k in range(count):
+        pose = poses[k]
+        if pose is None:
+            pos, yaw = (PARK + 0.3 * k, PARK, h / 2), 0.0
+        else:
+            pos, yaw = pose
+        out += [
+            f'<body name="{body(k)}" pos="{_v(*pos)}" quat="{_v(*yaw_quat(yaw))}">',
+            "<freejoint/>",
+            f'<geom type="box" size="{_v(hl / 2, w / 2, h / 2)}" mass="{mm.half_mass:.6g}"'
+            ' material="back"/>',
+            f'<body name="{body(k)}l" pos="{_v(jx, 0, 0)}">',
+            f'<joint name="{body(k)}p" axis="0 -1 0"/>',
+            f'<geom type="box" size="{_v(mm.joint_gap / 2, w / 4, h / 4)}"'
+            f' mass="{mm.link_mass:.6g}" material="joint" contype="0" conaffinity="0"/>',
+            f'<body name="{front(k)}">',
+            f'<joint name="{body(k)}y" axis="0 0 1"/>',
+            f'<geom type="box" pos="{_v(mm.joint_gap / 2 + hl / 2, 0, 0)}"'
+            f' size="{_v(hl / 2, w / 2, h / 2)}" mass="{mm.half_mass:.6g}" material="front"/>',
+            "</body></body></body>",
+        ]
+    out.append("</worldbody>")
+    out.append("<actuator>")
+    force = _v(-mm.servo_torque, mm.servo_torque)
+    for k in range(count):
+        for j in ("p", "y"):
+            out.append(
+                f'<position joint="{body(k)}{j}" kp="{mm.servo_kp:.6g}" kv="{mm.servo_kv:.6g}"'
+                f' ctrlrange="{-rng:.6g} {rng:.6g}" forcerange="{force}"/>'
+            )
+    out.append("</actuator>")
+    out.append("<equality>")
+    for k in range(count):
+        for c in MALES:
+            out.append(
+                f'<weld name="{weld(k, c)}" body1="{front(k)}" active="false"'
+                f' solref="{stiff}" solimp="0.99 0.999 0.001 0.5 2"/>'
+            )
+    out.append("</equality>")
+    out.append("</mujoco>")
+    return "\n".join(out)
+
+
+__all__ = ["PARK", "body", "build_xml", "front", "weld"]

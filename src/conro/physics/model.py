@@ -1,0 +1,78 @@
+"""The CONRO module as MuJoCo sees it: one table of parameters, documented in docs/physics.md.
+
+A module is a back half (with the female connector `b`), a short link turned by the pitch
+joint, and a front half turned by the yaw joint that carries the three male connectors
+`l`, `r`, `f`.  Lengths in metres, masses in kilograms, angles in degrees, times in
+seconds.  `ModuleModel(**overrides)` changes any entry; `HARDWARE` is the set under which
+a 10-module caterpillar makes about the 30 cm/min that the CONRO hardware made.
+"""
+
+DEFAULTS = {
+    # shape and mass (about 0.11 m and 0.11 kg in all)
+    "half_length": 0.048,  # each half is a box this long ...
+    "width": 0.054,  # ... this wide ...
+    "height": 0.044,  # ... and this tall
+    "joint_gap": 0.014,  # between the halves, where the pitch and yaw joints sit
+    "half_mass": 0.05,
+    "link_mass": 0.01,
+    # servos (hobby-servo like): position control with a torque limit and a top speed
+    "joint_range": 65.0,  # degrees either side of straight (steps 0..254 = -65..+65)
+    "servo_kp": 2.0,  # N·m per radian of error
+    "servo_kv": 0.03,  # N·m·s per radian: the servo's own damping
+    "servo_torque": 0.3,  # N·m, about 3 kg·cm
+    "servo_speed": 350.0,  # degrees per second (0.17 s per 60 degrees)
+    "armature": 0.001,  # kg·m², the gearbox's reflected rotor inertia
+    "joint_damping": 0.005,
+    # ground contact
+    "friction": 0.8,  # sliding friction, module on floor
+    # connectors and docking
+    "weld_soft": 0.1,  # solref time constant a weld starts with (gentle pull) ...
+    "weld_ramp": 1.0,  # ... stiffening to twice the timestep over this many seconds
+    "capture_distance": 0.03,  # a dock succeeds within this distance of a free partner ...
+    "capture_angle": 30.0,  # ... whose connector faces this one within this angle
+    "hand_gap": 0.01,  # an external attach brings the connectors this close, then welds
+    # numerics
+    "timestep": 0.004,
+    "control_period": 0.01,  # controllers and physics meet every this many seconds
+    "sample_period": 0.25,  # centre-of-mass samples for paths
+}
+
+# Measured slower than the defaults: the CONRO hardware's servos were weaker and slower
+# than a modern hobby servo's, and its belly slid less well.  See docs/physics.md.
+HARDWARE = {"servo_speed": 60.0, "servo_torque": 0.15, "friction": 0.8}
+
+
+class ModuleModel:
+    """The parameter table with overrides; refuses unknown names and non-positive values."""
+
+    def __init__(self, **overrides):
+        for key, value in overrides.items():
+            if key not in DEFAULTS:
+                raise ValueError(f"unknown physics parameter {key!r}")
+            if not isinstance(value, (int, float)) or isinstance(value, bool) or value <= 0:
+                raise ValueError(f"physics parameter {key!r} must be a positive number")
+        self.values = dict(DEFAULTS, **{k: float(v) for k, v in overrides.items()})
+        if self.values["control_period"] < self.values["timestep"]:
+            raise ValueError("physics parameter 'control_period' is shorter than 'timestep'")
+
+    def __getattr__(self, key):
+        try:
+            return self.__dict__["values"][key]
+        except KeyError:
+            raise AttributeError(key) from None
+
+    @property
+    def substeps(self):
+        """Physics steps per control period."""
+        return max(1, round(self.control_period / self.timestep))
+
+    @property
+    def module_length(self):
+        return 2 * self.half_length + self.joint_gap
+
+    @property
+    def module_mass(self):
+        return 2 * self.half_mass + self.link_mass
+
+
+__all__ = ["DEFAULTS", "HARDWARE", "ModuleModel"]

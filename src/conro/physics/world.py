@@ -1,0 +1,297 @@
+"""The physics host: the simulator's World, with bodies.
+
+Controllers, link timing, probing and scenario events are the simulator's, unchanged, on
+one clock: every control period the physics advances and then the events up to that
+moment are handled.  What the modules do becomes physical:
+
+* JOINT sets a servo's target; the servo turns towards it at most at its top speed;
+* a link is a weld between the male connector's front half and the partner's back half,
+  on exactly while the link is present to probing (the world's link table);
+* a DOCK succeeds only if a free partner connector is within the capture distance and
+  angle; the weld then starts soft and stiffens, so that it pulls the connectors together;
+* an `attach` from the scenario is a hand: it lifts the smaller piece next to the other's
+  connector (a `hand_gap` apart), and the weld pulls it home the same way;
+* `remove` takes the module away from the floor, `fail` leaves its servos limp.
+"""
+
+import math
+
+import mujoco
+import numpy as np
+
+from ..core.joints import step_to_deg
+from ..core.ports import B
+from ..sim.world import World
+from .geometry import connector_frame, mate_pose, yaw_quat
+from .mjcf import PARK, body, build_xml, front, weld
+from .model import ModuleModel
+from .motion import Motion
+
+
+class PhysicsError(RuntimeError):
+    """The physics went wrong (a NaN): the run cannot be trusted."""
+
+
+def _heading(xmat):
+    return math.atan2(xmat[3], xmat[0])  # the body's x axis, seen from above
+
+
+def _quat_mul(a, b):
+    out = np.zeros(4)
+    mujoco.mju_mulQuat(out, a, b)
+    return out
+
+
+class PhysicsWorld(World):
+    def __init__(
+        self,
+        modules,
+        links,
+        params,
+        seed=0,
+        observer=None,
+        rules=None,
+        model=None,
+        extra=(),
+        boot_spread=None,
+    ):
+        """As World, plus `model` (a ModuleModel) and `extra`: names of modules that
+        scenario events will add later (MuJoCo's model is built once, for all of them)."""
+        from .geometry import layout
+
+        self.mm = mm = model if model is not None else ModuleModel()
+        modules = list(modules)
+        links = list(links)
+        every = modules + [m for m in extra if m not in modules]
+        self.slot_of = {name: k for k, name in enumerate(every)}
+        poses = layout(mm, modules, links)
+        self.m = m = mujoco.MjModel.from_xml_string(
+            build_xml(mm, [poses.get(name) for name in every], len(every))
+        )
+        self.d = mujoco.MjData(m)
+        n = len(every)
+        self.back_id = np.array([m.body(body(k)).id for k in range(n)])
+        self.front_id = np.array([m.body(front(k)).id for k in range(n)])
+        self.weld_id = {(k, c): m.equality(weld(k, c)).id for k in range(n) for c in (1, 2, 3)}
+        self.qadr = np.array([m.jnt_qposadr[m.body_jntadr[b]] for b in self.back_id])
+        self.vadr = np.array([m.jnt_dofadr[m.body_jntadr[b]] for b in self.back_id])
+        self.target = np.zeros(m.nu)  # servo targets (radians), rate-limited into ctrl
+        self.stiff = 2 * mm.timestep
+        self.ramps = {}  # weld id -> physics time it was switched on, while it stiffens
+        self.slot = []  # world module number -> physics slot
+        self.t_phys = 0.0
+        self.steps = 0  # control periods done
+        self.on_step = []  # f(world) after every control period (video, probes)
+        self._speed = math.radians(mm.servo_speed) * mm.control_period
+        self._building = True
+        self.motion_log = Motion(self)
+        super().__init__(modules, links, params, seed, observer, boot_spread, rules)
+        self._building = False
+        mujoco.mj_forward(m, self.d)
+        self.motion_log.sample(0.0)
+
+    # -- modules and welds ---------------------------------------------------------------
+    def _new_module(self, name, t):
+        if name not in self.slot_of:
+            raise ValueError(f"module {name} was not declared to the physics host (extra=)")
+        i = super()._new_module(name, t)
+        self.slot.append(self.slot_of[name])
+        return i
+
+    def _attach(self, a, ca, b, cb):
+        pa, pb = self._port(a, ca), self._port(b, cb)
+        if self.peer[pa] == pb:
+            return
+        if self.peer[pa] < 0 and self.peer[pb] < 0:
+            male, female = (pa, pb) if ca != B else (pb, pa)
+            if not self._building and not self._docking:
+                self._hand(male >> 2, male & 3, female >> 2)
+            self._weld_on(male >> 2, male & 3, female >> 2, soft=not self._building)
+        super()._attach(a, ca, b, cb)
+
+    _docking = False
+
+    def _detach_port(self, pa):
+        pb = self.peer[pa]
+        if pb >= 0:
+            male = pa if pa & 3 != B else pb
+            w = self.weld_id[(self.slot[male >> 2], male & 3)]
+            self.d.eq_active[w] = 0
+            self.ramps.pop(w, None)
+        super()._detach_port(pa)
+
+    def _weld_on(self, i, c, j, soft):
+        """Weld connector c (male) of module i to the back of module j."""
+        w = self.weld_id[(self.slot[i], c)]
+        m = self.m
+        pos, yaw = mate_pose(self.mm, c)
+        m.eq_obj2id[w] = self.back_id[self.slot[j]]
+        data = m.eq_data[w]
+        data[:] = 0.0
+        data[3:6] = pos
+        data[6:10] = yaw_quat(yaw)
+        data[10] = 1.0  # torque scale
+        if soft:
+            m.eq_solref[w] = (self.mm.weld_soft, 1.0)
+            self.ramps[w] = self.t_phys
+        else:
+            m.eq_solref[w] = (self.stiff, 1.0)
+        self.d.eq_active[w] = 1
+
+    def _piece(self, i):
+        """Module numbers of the component that module i is in (present links)."""
+        seen = {i}
+        stack = [i]
+        while stack:
+            j = stack.pop()
+            for c in range(4):
+                q = self.peer[j * 4 + c]
+                if q >= 0 and (q >> 2) not in seen:
+                    seen.add(q >> 2)
+                    stack.append(q >> 2)
+        return seen
+
+    def _hand(self, i, c, j):
+        """Bring the piece of female module j and the piece of male module i together:
+        the smaller piece (j's on a tie) is lifted over and set down so that the two
+        connectors face each other `hand_gap` apart, turned about the vertical only."""
+        d, mm = self.d, self.mm
+        mujoco.mj_kinematics(self.m, d)
+        pi, pj = self._piece(i), self._piece(j)
+        if i in pj:
+            return  # one piece already: the weld closes a loop
+        pos, yaw = mate_pose(mm, c)
+        _, normal = connector_frame(mm, c)
+        gap = pos + normal * mm.hand_gap
+        fi = self.front_id[self.slot[i]]
+        bj = self.back_id[self.slot[j]]
+        f_pos, f_mat = d.xpos[fi], d.xmat[fi].reshape(3, 3)
+        b_pos = d.xpos[bj]
+        if len(pj) <= len(pi):  # move j's piece: j's back goes to the mate pose on i
+            moved, anchor = pj, bj
+            want_xy = (f_pos + f_mat @ gap)[:2]
+            want_yaw = _heading(d.xmat[fi]) + yaw
+        else:  # move i's piece: i's front goes where j's back wants it
+            moved, anchor = pi, fi
+            ry = _heading(d.xmat[bj]) - yaw
+            c_, s_ = math.cos(ry), math.sin(ry)
+            r = np.array([[c_, -s_], [s_, c_]])
+            want_xy = b_pos[:2] - r @ gap[:2]
+            want_yaw = ry
+        turn = want_yaw - _heading(d.xmat[anchor])
+        rot = np.array([[math.cos(turn), -math.sin(turn)], [math.sin(turn), math.cos(turn)]])
+        pivot = d.xpos[anchor][:2].copy()
+        q_turn = yaw_quat(turn)
+        for k in moved:
+            a = self.qadr[self.slot[k]]
+            xy = d.qpos[a : a + 2]
+            d.qpos[a : a + 2] = want_xy + rot @ (xy - pivot)
+            d.qpos[a + 3 : a + 7] = _quat_mul(q_turn, d.qpos[a + 3 : a + 7])
+            v = self.vadr[self.slot[k]]
+            d.qvel[v : v + 6] = 0.0
+        mujoco.mj_kinematics(self.m, d)
+        mujoco.mj_comPos(self.m, d)
+        self.motion_log.sample(self.t_phys)  # the next epoch starts from here
+
+    def _dock_partner(self, i, c):
+        """The nearest free connector that a DOCK on connector c of module i can capture."""
+        d, mm = self.d, self.mm
+        mujoco.mj_kinematics(self.m, d)
+        own = self.back_id if c == B else self.front_id
+        point, normal = connector_frame(mm, c)
+        k = self.slot[i]
+        mat = d.xmat[own[k]].reshape(3, 3)
+        here = d.xpos[own[k]] + mat @ point
+        facing = mat @ normal
+        best, best_dist = None, mm.capture_distance
+        cos_limit = math.cos(math.radians(mm.capture_angle))
+        for j in range(len(self.names)):
+            if j == i or not (self.present[j] and self.alive[j]):
+                continue
+            for cj in (1, 2, 3) if c == B else (B,):
+                if self.peer[j * 4 + cj] >= 0:
+                    continue
+                bid = (self.back_id if cj == B else self.front_id)[self.slot[j]]
+                p, n = connector_frame(mm, cj)
+                mj = d.xmat[bid].reshape(3, 3)
+                dist = float(np.linalg.norm(d.xpos[bid] + mj @ p - here))
+                if dist <= best_dist and -float(facing @ (mj @ n)) >= cos_limit:
+                    best, best_dist = (j, cj), dist
+        return best
+
+    def _dock(self, i, t, c, dock):
+        self._docking = True  # a module's own dock: no hand, the weld does the pulling
+        try:
+            super()._dock(i, t, c, dock)
+        finally:
+            self._docking = False
+
+    def _joint(self, i, t, joint, step):
+        super()._joint(i, t, joint, step)
+        self.target[self.slot[i] * 2 + joint] = math.radians(step_to_deg(step))
+
+    def _apply(self, t, what, arg):
+        super()._apply(t, what, arg)
+        if what == "remove":
+            self._park(self.index[arg])
+        elif what == "fail":
+            for a in (self.slot[self.index[arg]] * 2, self.slot[self.index[arg]] * 2 + 1):
+                self.m.actuator_gainprm[a, 0] = 0.0  # limp: no stiffness, damping stays
+                self.m.actuator_biasprm[a, 1] = 0.0
+
+    def _park(self, i):
+        k = self.slot[i]
+        a, v = self.qadr[k], self.vadr[k]
+        self.d.qpos[a : a + 7] = (PARK + 0.3 * k, -PARK, self.mm.height / 2, 1, 0, 0, 0)
+        self.d.qvel[v : v + 6] = 0.0
+
+    # -- the clock -----------------------------------------------------------------------
+    def _physics_period(self):
+        m, d, mm = self.m, self.d, self.mm
+        ctrl = d.ctrl
+        ctrl += np.clip(self.target - ctrl, -self._speed, self._speed)
+        if self.ramps:
+            for w, t0 in list(self.ramps.items()):
+                f = (self.t_phys - t0) / mm.weld_ramp
+                if f >= 1.0:
+                    m.eq_solref[w, 0] = self.stiff
+                    del self.ramps[w]
+                else:
+                    m.eq_solref[w, 0] = mm.weld_soft * (self.stiff / mm.weld_soft) ** f
+        mujoco.mj_step(m, d, mm.substeps)
+        self.steps += 1
+        self.t_phys = self.steps * mm.control_period
+        self.motion_log.tick(self.t_phys)
+        for f in self.on_step:
+            f(self)
+
+    def run(self, until):
+        """Advance physics and events together up to time `until`."""
+        n = 0
+        period = self.mm.control_period
+        while (self.steps + 1) * period <= until + 1e-9:
+            self._physics_period()
+            if not np.isfinite(self.d.qpos).all():
+                raise PhysicsError(f"physics became NaN at t = {self.t_phys:.3f} s")
+            n += super().run(self.t_phys)
+        if self.engine.now < until:
+            n += super().run(until)
+        return n
+
+    def warnings(self):
+        """{MuJoCo warning name: count} of every warning raised so far."""
+        out = {}
+        for k, w in enumerate(self.d.warning):
+            if w.number:
+                out[mujoco.mjtWarning(k).name] = int(w.number)
+        return out
+
+    def motion(self, comp, start, end, converged_at):
+        return self.motion_log.fields(comp, start, end, converged_at)
+
+    def com(self, i):
+        """Centre of mass of module number i (metres)."""
+        return self.d.subtree_com[self.back_id[self.slot[i]]].copy()
+
+
+__all__ = ["PhysicsError", "PhysicsWorld"]
