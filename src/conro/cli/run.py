@@ -38,10 +38,12 @@ def _check_outputs(args):
             raise UsageError(f"--{name} {value}: folder {Path(value).parent} does not exist")
     if args.plot is not None and Path(args.plot).exists() and not Path(args.plot).is_dir():
         raise UsageError(f"--plot {args.plot}: exists and is not a folder")
-    if args.physics or args.video:
-        raise UsageError(
-            "the MuJoCo physics backend (--physics, --video) is not part of this version yet"
-        )
+    if args.video is not None:
+        video = Path(args.video)
+        if video.suffix.lower() not in (".mp4", ".gif"):
+            raise UsageError(f"--video {args.video}: a video is a .mp4 or .gif file")
+        if not video.parent.exists():
+            raise UsageError(f"--video {args.video}: folder {video.parent} does not exist")
 
 
 def summary(result, console):
@@ -53,7 +55,7 @@ def summary(result, console):
         ("gait", "left"),
         ("converged at", "right"),
         ("messages", "right"),
-    ):
+    ) + ((("moved (m)", "right"), ("cm/min", "right")) if result.physics else ()):
         table.add_column(col, justify=justify)
     for epoch in result.epochs:
         span = f"{epoch['start']:g}–{epoch['end']:g}"
@@ -61,14 +63,19 @@ def summary(result, console):
             mods = comp["modules"]
             names = " ".join(mods) if len(mods) <= 8 else f"{mods[0]} … {mods[-1]} ({len(mods)})"
             conv = comp["converged_at"]
-            table.add_row(
+            row = [
                 span,
                 names,
                 comp["task"] or "-",
                 comp["gait"] or "-",
                 "-" if conv is None else f"{conv:.3f}",
                 str(comp["messages"]),
-            )
+            ]
+            if result.physics:
+                moved, speed = comp["displacement_m"], comp["speed_cm_per_min"]
+                row += ["-" if moved is None else f"{moved:.3f}"]
+                row += ["-" if speed is None else f"{speed:.1f}"]
+            table.add_row(*row)
             span = ""
     console.print(table)
     msgs = result.to_dict()["messages"]
@@ -103,7 +110,13 @@ def run(args):
         def progress(t, until):
             bar.update(job, completed=t / until, t=f"{t:.1f} of {until:g} s")
 
-        result = run_scenario(loaded, trace=args.trace is not None, progress=progress)
+        result = run_scenario(
+            loaded,
+            trace=args.trace is not None,
+            progress=progress,
+            physics=True if args.physics else None,
+            video=args.video,
+        )
     summary(result, console)
     if args.out:
         write_atomic(args.out, result.to_json())
@@ -111,11 +124,17 @@ def run(args):
     if args.trace:
         write_atomic(args.trace, result.world.obs.jsonl())
         console.print(f"trace: {args.trace}")
+    if args.video:
+        console.print(f"video: {args.video}")
+    if result.physics is not None and result.world.warnings():
+        console.print(f"[yellow]MuJoCo warnings: {result.world.warnings()}[/yellow]")
     if args.plot:
-        from conro.present.plots import draw_epochs, draw_timeline
+        from conro.present.plots import draw_epochs, draw_paths, draw_timeline
 
         paths = draw_epochs(result, args.plot)
         paths.append(draw_timeline(result, Path(args.plot) / "timeline.png"))
+        if result.physics is not None:
+            paths.append(draw_paths(result, Path(args.plot) / "paths.png"))
         console.print(f"plots: {len(paths)} pictures in {args.plot}/")
     if args.check and not result.ok:
         return EXIT_CHECK_FAILED

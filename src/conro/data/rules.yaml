@@ -24,7 +24,7 @@ behaviours:
     pitch: [0, 28, 40, 28, 0, -28, -40, -28]
     yaw: [0]
 
-  stroke-left:          # butterfly: lift, sweep back, press down, return (pressing
+  stroke-left:          # butterfly: lift, swing forward, press down, pull back (pressing
     period: 2.0         # below straight is what lifts the body off the floor: physics)
     pitch: [25, 25, -25, -25]
     yaw: [25, -25, -25, 25]
@@ -40,15 +40,15 @@ behaviours:
   step-left:            # a leg's step: lift and swing forward, press down and push back
     period: 1.6
     pitch: [25, 25, -25, -25, -25, -25]
-    yaw: [-20, 20, 20, 7, -7, -20]
+    yaw: [20, -20, -20, -7, 7, 20]
   step-right:
     period: 1.6
     pitch: [25, 25, -25, -25, -25, -25]
-    yaw: [20, -20, -20, -7, 7, 20]
+    yaw: [-20, 20, 20, 7, -7, -20]
   spine-sway:           # the spine sways with the stepping legs
     period: 1.6
     pitch: [0]
-    yaw: [8, 8, 8, -8, -8, -8]
+    yaw: [-8, -8, -8, 8, 8, 8]
 
 rules:
   - {task: stop, behaviour: hold}

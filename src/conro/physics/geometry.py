@@ -55,7 +55,8 @@ def rot_z(yaw):
 def layout(mm, modules, links):
     """Flat starting poses {module: (position, yaw)} of every module, joints straight.
 
-    Each component is laid out from its first module along its links (breadth first);
+    Each component is laid out along its links (breadth first) from its first module whose
+    back connector is free (the head of a snake, the rear of a spine), pointing along +x;
     components sit side by side along y.  A link that closes a loop is left to its weld.
     `links` are (male module, connector, female module, back connector).
     """
@@ -66,7 +67,8 @@ def layout(mm, modules, links):
     poses = {}
     y_next = 0.0
     z = mm.height / 2
-    for root in modules:
+    backed = {b for _, _, b, _ in links}
+    for root in [m for m in modules if m not in backed] + list(modules):
         if root in poses:
             continue
         poses[root] = (np.array([0.0, 0.0, z]), 0.0)

@@ -37,9 +37,11 @@ DEFAULTS = {
     "sample_period": 0.25,  # centre-of-mass samples for paths
 }
 
-# Measured slower than the defaults: the CONRO hardware's servos were weaker and slower
-# than a modern hobby servo's, and its belly slid less well.  See docs/physics.md.
-HARDWARE = {"servo_speed": 60.0, "servo_torque": 0.15, "friction": 0.8}
+# Like the CONRO hardware: servos loaded by their neighbours turn slower and give less
+# torque than a bare hobby servo, and the plastic shell slides more easily.  Under this
+# set a 10-module snake's default caterpillar makes about 32 cm/min (the hardware made
+# about 30); see docs/physics.md and bench/physics.py.
+HARDWARE = {"servo_speed": 60.0, "servo_torque": 0.08, "friction": 0.4}
 
 
 class ModuleModel:
