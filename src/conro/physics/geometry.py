@@ -52,6 +52,15 @@ def rot_z(yaw):
     return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
 
 
+def connector_at(mm, pose, c):
+    """World point of connector c of a module lying at `pose` (position, yaw), joints straight."""
+    pos, yaw = pose
+    point, _ = connector_frame(mm, c)
+    if c != B:
+        point = point + front_offset(mm)
+    return pos + rot_z(yaw) @ point
+
+
 def layout(mm, modules, links):
     """Flat starting poses {module: (position, yaw)} of every module, joints straight.
 
@@ -98,4 +107,12 @@ def layout(mm, modules, links):
     return poses
 
 
-__all__ = ["connector_frame", "front_offset", "layout", "mate_pose", "rot_z", "yaw_quat"]
+__all__ = [
+    "connector_at",
+    "connector_frame",
+    "front_offset",
+    "layout",
+    "mate_pose",
+    "rot_z",
+    "yaw_quat",
+]

@@ -22,7 +22,7 @@ import numpy as np
 from ..core.joints import step_to_deg
 from ..core.ports import B
 from ..sim.world import World
-from .geometry import connector_frame, mate_pose, yaw_quat
+from .geometry import connector_at, connector_frame, mate_pose, yaw_quat
 from .mjcf import PARK, body, build_xml, front, weld
 from .model import ModuleModel
 from .motion import Motion
@@ -64,7 +64,7 @@ class PhysicsWorld(World):
         links = list(links)
         every = modules + [m for m in extra if m not in modules]
         self.slot_of = {name: k for k, name in enumerate(every)}
-        poses = layout(mm, modules, links)
+        self._poses = poses = layout(mm, modules, links)
         self.m = m = mujoco.MjModel.from_xml_string(
             build_xml(mm, [poses.get(name) for name in every], len(every))
         )
@@ -106,7 +106,10 @@ class PhysicsWorld(World):
             male, female = (pa, pb) if ca != B else (pb, pa)
             if not self._building and not self._docking:
                 self._hand(male >> 2, male & 3, female >> 2)
-            self._weld_on(male >> 2, male & 3, female >> 2, soft=not self._building)
+            # Built links are welded stiff where the layout put the connectors together;
+            # one that closes a loop spans a gap, so it starts soft and pulls the loop shut.
+            soft = not self._building or self._gap_in_layout(a, ca, b, cb) > 1e-3
+            self._weld_on(male >> 2, male & 3, female >> 2, soft=soft)
         super()._attach(a, ca, b, cb)
 
     _docking = False
@@ -119,6 +122,14 @@ class PhysicsWorld(World):
             self.d.eq_active[w] = 0
             self.ramps.pop(w, None)
         super()._detach_port(pa)
+
+    def _gap_in_layout(self, a, ca, b, cb):
+        return float(
+            np.linalg.norm(
+                connector_at(self.mm, self._poses[a], ca)
+                - connector_at(self.mm, self._poses[b], cb)
+            )
+        )
 
     def _weld_on(self, i, c, j, soft):
         """Weld connector c (male) of module i to the back of module j."""
@@ -153,8 +164,9 @@ class PhysicsWorld(World):
 
     def _hand(self, i, c, j):
         """Bring the piece of female module j and the piece of male module i together:
-        the smaller piece (j's on a tie) is lifted over and set down so that the two
-        connectors face each other `hand_gap` apart, turned about the vertical only."""
+        the smaller piece (j's on a tie) is lifted over so that the two connectors face
+        each other `hand_gap` apart, turned about the vertical only (a pitched partner
+        is met at its height; the weld does the rest)."""
         d, mm = self.d, self.mm
         mujoco.mj_kinematics(self.m, d)
         pi, pj = self._piece(i), self._piece(j)
@@ -169,23 +181,24 @@ class PhysicsWorld(World):
         b_pos = d.xpos[bj]
         if len(pj) <= len(pi):  # move j's piece: j's back goes to the mate pose on i
             moved, anchor = pj, bj
-            want_xy = (f_pos + f_mat @ gap)[:2]
+            want = f_pos + f_mat @ gap
             want_yaw = _heading(d.xmat[fi]) + yaw
         else:  # move i's piece: i's front goes where j's back wants it
             moved, anchor = pi, fi
-            ry = _heading(d.xmat[bj]) - yaw
-            c_, s_ = math.cos(ry), math.sin(ry)
-            r = np.array([[c_, -s_], [s_, c_]])
-            want_xy = b_pos[:2] - r @ gap[:2]
-            want_yaw = ry
+            want_yaw = _heading(d.xmat[bj]) - yaw
+            c_, s_ = math.cos(want_yaw), math.sin(want_yaw)
+            r = np.array([[c_, -s_, 0.0], [s_, c_, 0.0], [0.0, 0.0, 1.0]])
+            want = b_pos - r @ gap
         turn = want_yaw - _heading(d.xmat[anchor])
         rot = np.array([[math.cos(turn), -math.sin(turn)], [math.sin(turn), math.cos(turn)]])
-        pivot = d.xpos[anchor][:2].copy()
+        pivot = d.xpos[anchor].copy()
+        lift = max(0.0, want[2] - pivot[2])  # never into the floor
         q_turn = yaw_quat(turn)
         for k in moved:
             a = self.qadr[self.slot[k]]
             xy = d.qpos[a : a + 2]
-            d.qpos[a : a + 2] = want_xy + rot @ (xy - pivot)
+            d.qpos[a : a + 2] = want[:2] + rot @ (xy - pivot[:2])
+            d.qpos[a + 2] += lift
             d.qpos[a + 3 : a + 7] = _quat_mul(q_turn, d.qpos[a + 3 : a + 7])
             v = self.vadr[self.slot[k]]
             d.qvel[v : v + 6] = 0.0

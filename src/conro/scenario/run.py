@@ -143,7 +143,7 @@ def _world(loaded, trace, physics):
     return PhysicsWorld(robot.modules, links, loaded.params, model=physics, extra=extra, **kw)
 
 
-def run_scenario(source, trace=False, progress=None, physics=None, video=None):
+def run_scenario(source, trace=False, progress=None, physics=None, video=None, setup=None):
     """Run a scenario (a path, a YAML string, a dict, or what load_scenario returned);
     returns its Result.
 
@@ -151,6 +151,7 @@ def run_scenario(source, trace=False, progress=None, physics=None, video=None):
     progress: called as progress(simulated time, until) while the run goes on.
     physics: True (or a physics ModuleModel) runs on the MuJoCo backend whatever the file
     says; video: a .mp4 or .gif path to render the run to (implies physics).
+    setup: called as setup(world) before the run, to schedule more (world.schedule).
     """
     loaded = source if isinstance(source, Loaded) else load_scenario(source)
     if physics is True or (physics is None and video is not None):
@@ -171,6 +172,8 @@ def run_scenario(source, trace=False, progress=None, physics=None, video=None):
     _schedule(world, loaded)
     checks = []
     _expectations(world, loaded, checks)
+    if setup is not None:
+        setup(world)
     until = loaded.model.until
     try:
         for k in range(1, STEPS + 1):

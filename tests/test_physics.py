@@ -1,0 +1,274 @@
+"""The MuJoCo host: the same controllers move real bodies, dock and undock at run time.
+
+Runs use a coarse timestep (COARSE) so that they fit the CI budget; bench/physics.py
+measures the speeds at the default timestep.  Speeds agree within a few per cent.
+"""
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from conro.cli.main import main
+from conro.physics.geometry import connector_frame
+from conro.scenario import ScenarioError, run_scenario
+
+SCENARIOS = Path(__file__).resolve().parent.parent / "scenarios"
+COARSE = {"timestep": 0.008, "control_period": 0.016}
+
+
+def scenario(robot, task="move", until=60.0, at="m1", events=(), **physics):
+    return {
+        "name": f"physics-{robot}",
+        "robot": robot,
+        "physics": dict(COARSE, **physics),
+        "until": until,
+        "events": [{"at": 1.0, "task": {"module": at, "name": task}}, *events],
+    }
+
+
+def only_component(result, epoch=0):
+    (comp,) = result.to_dict()["epochs"][epoch]["components"]
+    return comp
+
+
+def forward(comp):
+    """How far the centre of mass went along +x (the modules' front connectors)."""
+    return comp["path"][-1][1] - comp["path"][0][1]
+
+
+@pytest.mark.parametrize("n", [4, 6, 10])
+def test_snakes_advance_under_caterpillar(n):
+    comp = only_component(run_scenario(scenario(f"snake:{n}")))
+    assert comp["gait"] == "caterpillar"
+    assert comp["displacement_m"] >= 0.10  # in 60 simulated seconds
+    assert forward(comp) >= 0.10  # head first, straight on
+    assert comp["speed_cm_per_min"] > 10.0
+
+
+@pytest.mark.parametrize(
+    "robot, at, gait",
+    [("quadruped", "s1", "four-legged-walk"), ("hexapod", "s2", "six-legged-walk")],
+)
+def test_legged_robots_walk(robot, at, gait):
+    comp = only_component(run_scenario(scenario(robot, at=at, until=30.0)))
+    assert comp["gait"] == gait
+    assert forward(comp) >= 0.5
+    ys = [p[2] for p in comp["path"]]
+    assert max(ys) - min(ys) < 0.25 * forward(comp)  # mostly straight
+
+
+def test_tshape_moves_under_butterfly():
+    comp = only_component(run_scenario(scenario("tshape", at="s1", until=30.0)))
+    assert comp["gait"] == "butterfly"
+    assert forward(comp) >= 0.10
+
+
+@pytest.mark.parametrize("robot, at", [("snake:5", "m1"), ("quadruped", "s1")])
+def test_hold_stays_put(robot, at):
+    comp = only_component(run_scenario(scenario(robot, task="stop", at=at, until=20.0)))
+    assert comp["task"] == "stop"
+    assert comp["displacement_m"] < 0.01
+
+
+def test_quadruped_split_with_physics():
+    result = run_scenario(SCENARIOS / "quadruped-split.yaml", physics=True)
+    assert result.ok
+    assert result.world.warnings() == {}
+    epochs = result.to_dict()["epochs"]
+    assert [len(e["components"]) for e in epochs] == [1, 2, 1]
+    whole, halves, again = epochs
+    assert forward(whole["components"][0]) >= 0.5
+    for half in halves["components"]:
+        assert half["gait"] == "butterfly"
+        assert half["displacement_m"] >= 0.05
+    assert again["components"][0]["gait"] == "four-legged-walk"
+    assert forward(again["components"][0]) >= 0.5
+    for e in epochs:
+        for comp in e["components"]:
+            assert all(math.isfinite(v) for p in comp["path"] for v in p)
+
+
+def test_links_are_present_exactly_while_their_welds_are_on():
+    seen = []
+
+    def watch(world, t):
+        active = {k for k, w in world.weld_id.items() if world.d.eq_active[w]}
+        linked = set()
+        for i in range(len(world.names)):
+            for c in (1, 2, 3):
+                if world.peer[i * 4 + c] >= 0:
+                    linked.add((world.slot[i], c))
+        seen.append(active == linked)
+
+    def setup(world):
+        for k in range(1, 60):
+            world.schedule(k + 0.5, "call", watch)
+
+    run_scenario(SCENARIOS / "quadruped-split.yaml", setup=setup, physics=True)
+    assert len(seen) == 59 and all(seen)
+
+
+def test_attach_by_hand_brings_the_pieces_together_gently():
+    gaps = []  # (t, gap) of the first join's two connectors, from the moment it is made
+
+    def watch(world):
+        a3, b1 = world.index["a3"], world.index["b1"]
+        if world.t_phys <= 22.0 and world.peer[a3 * 4 + 3] == b1 * 4:
+            gaps.append((world.t_phys, connector_gap(world, a3, 3, b1)))
+
+    result = run_scenario(
+        SCENARIOS / "snake-join.yaml", physics=True, setup=lambda w: w.on_step.append(watch)
+    )
+    assert result.ok and result.world.warnings() == {}
+    w = result.world
+    for i in range(len(w.names)):
+        for c in (1, 2, 3):
+            q = w.peer[i * 4 + c]
+            if q >= 0:  # every present link: the connectors sit together
+                assert connector_gap(w, i, c, q >> 2) < 0.002
+    # the hand leaves the connectors a few cm apart (hand_gap, plus the partner's pitch
+    # mid-gait); the soft weld closes the gap within a second, never faster than
+    # 0.5 m/s (a weld switched on stiff snaps together at metres per second)
+    assert 0.005 < gaps[0][1] < 0.05
+    closing = [(g0 - g1) / (t1 - t0) for (t0, g0), (t1, g1) in zip(gaps, gaps[1:])]
+    assert max(closing) < 0.5
+    assert max(g for t, g in gaps if t > 21.0) < 0.002
+
+
+def connector_gap(w, i, c, j):
+    pm, _ = connector_frame(w.mm, c)
+    pf, _ = connector_frame(w.mm, 0)
+    fi, bj = w.front_id[w.slot[i]], w.back_id[w.slot[j]]
+    a = w.d.xpos[fi] + w.d.xmat[fi].reshape(3, 3) @ pm
+    b = w.d.xpos[bj] + w.d.xmat[bj].reshape(3, 3) @ pf
+    return float(np.linalg.norm(a - b))
+
+
+SELF_DOCK = {
+    "name": "self-dock",
+    "robot": "snake:2",
+    "physics": COARSE,
+    "until": 12.0,
+    "events": [
+        {
+            "at": 1.0,
+            "task": {
+                "module": "m1",
+                "name": "reconfigure",
+                "then": "move",
+                "plan": [
+                    {"path": [], "connector": "f", "do": "undock"},
+                    {
+                        "path": [],
+                        "connector": "f",
+                        "do": "dock",
+                        "to": {"path": ["f"], "connector": "b"},
+                    },
+                ],
+            },
+        }
+    ],
+}
+
+
+def dock_notes(result):
+    return [
+        (r[2], r[3])
+        for r in result.world.obs.records
+        if r[2] in ("dock", "plan_done", "plan_failed")
+    ]
+
+
+def test_self_dock_inside_the_capture_range_succeeds():
+    result = run_scenario(SELF_DOCK)
+    notes = dock_notes(result)
+    assert ("dock", (3, True)) in notes and notes[-1][0] == "plan_done"
+    last = result.to_dict()["epochs"][-1]["components"]
+    assert [c["modules"] for c in last] == [["m1", "m2"]]
+    assert last[0]["gait"] == "caterpillar"
+    assert connector_gap(result.world, 0, 3, 1) < 0.002
+
+
+def test_self_dock_outside_the_capture_range_fails_and_the_controller_hears_it():
+    def push_away(world, t):  # between the undock (t = 1) and the dock (t = 1.5)
+        k = world.slot[world.index["m2"]]
+        world.d.qpos[world.qadr[k]] += 0.10  # 10 cm further along x
+
+    result = run_scenario(SELF_DOCK, setup=lambda w: w.schedule(1.2, "call", push_away))
+    notes = dock_notes(result)
+    assert ("dock", (3, False)) in notes and notes[-1][0] == "plan_failed"
+    last = result.to_dict()["epochs"][-1]["components"]
+    assert [c["modules"] for c in last] == [["m1"], ["m2"]]
+
+
+def test_same_scenario_same_bytes():
+    sc = scenario("quadruped", at="s1", until=10.0)
+    assert run_scenario(sc).to_json() == run_scenario(sc).to_json()
+
+
+def test_result_file_has_motion_fields(tmp_path):
+    out = tmp_path / "r.json"
+    path = tmp_path / "s.yaml"
+    path.write_text(json.dumps(scenario("snake:4", until=10.0)))
+    assert main(["run", str(path), "--out", str(out), "--plot", str(tmp_path / "p")]) == 0
+    data = json.loads(out.read_text())
+    comp = data["epochs"][0]["components"][0]
+    assert {"displacement_m", "speed_cm_per_min", "path"} <= set(comp)
+    assert data["physics"]["parameters"]["timestep"] == COARSE["timestep"]
+    assert data["physics"]["warnings"] == {}
+    assert (tmp_path / "p" / "paths.png").stat().st_size > 1000
+
+
+def test_video_renders_offscreen(tmp_path):
+    video = tmp_path / "v.gif"
+    sc = scenario("snake:3", until=2.0)
+    run_scenario(sc, video=video)
+    import imageio.v2 as imageio
+
+    frames = imageio.mimread(video)
+    assert len(frames) >= 15 and frames[0].shape[:2] == (400, 640)
+    assert frames[0].std() > 10  # a picture, not a blank
+
+
+@pytest.mark.parametrize(
+    "physics, key",
+    [({"bogus": 1.0}, "physics.bogus"), ({"timestep": -1.0}, "physics.timestep")],
+)
+def test_bad_physics_parameters_are_refused(physics, key):
+    sc = scenario("snake:2")
+    sc["physics"] = physics
+    with pytest.raises(ScenarioError) as e:
+        run_scenario(sc)
+    assert e.value.path == key
+
+
+def test_cli_refuses_a_video_of_the_wrong_kind(tmp_path, capsys):
+    assert main(["run", str(SCENARIOS / "snake-cut.yaml"), "--video", str(tmp_path / "v.avi")]) == 2
+    assert ".mp4 or .gif" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(
+    "name", [p for p in sorted(SCENARIOS.glob("*.yaml")) if p.stem != "snake-to-t"]
+)
+def test_paper_experiments_hold_with_physics(name):
+    result = run_scenario(name, physics=True)
+    assert result.ok, [c for c in result.checks if not c["ok"]]
+    assert result.world.warnings() == {}
+
+
+def test_a_plan_whose_docks_are_out_of_reach_fails_cleanly_with_physics():
+    # snake-to-t's plan names docks that the simulator grants through `to:`; in physics
+    # nothing moves the connectors into the capture range, so the docks fail, the plan
+    # reports it, and m4's piece goes on with `move` as it is (the piece that the first
+    # undock cut off was never given a task, so it waits).
+    result = run_scenario(SCENARIOS / "snake-to-t.yaml", physics=True)
+    notes = [r[2] for r in result.world.obs.records]
+    assert "plan_failed" in notes and "plan_done" not in notes
+    comps = result.to_dict()["epochs"][-1]["components"]
+    assert [(c["modules"], c["task"]) for c in comps] == [
+        (["m1", "m2", "m3", "m4"], "move"),
+        (["m5", "m6", "m7"], None),
+    ]
