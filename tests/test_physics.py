@@ -133,7 +133,7 @@ def test_attach_by_hand_brings_the_pieces_together_gently():
     # mid-gait); the soft weld closes the gap within a second, never faster than
     # 0.5 m/s (a weld switched on stiff snaps together at metres per second)
     assert 0.005 < gaps[0][1] < 0.05
-    closing = [(g0 - g1) / (t1 - t0) for (t0, g0), (t1, g1) in zip(gaps, gaps[1:])]
+    closing = [(g0 - g1) / (t1 - t0) for (t0, g0), (t1, g1) in zip(gaps, gaps[1:], strict=False)]
     assert max(closing) < 0.5
     assert max(g for t, g in gaps if t > 21.0) < 0.002
 

@@ -156,7 +156,8 @@ def test_a_cut_only_involves_the_modules_of_the_cut_component():
     assert [c["gait"] for c in second] == ["caterpillar", "caterpillar", "caterpillar"]
 
 
-def test_demo_writes_its_report_and_pictures(tmp_path, monkeypatch, capsys):
+@pytest.mark.slow
+def test_demo_writes_its_report_pictures_and_video(tmp_path, monkeypatch, capsys):
     monkeypatch.chdir(tmp_path)
     assert main(["demo"]) == 0
     out = tmp_path / "conro-demo"
@@ -164,6 +165,12 @@ def test_demo_writes_its_report_and_pictures(tmp_path, monkeypatch, capsys):
     assert result["scenario"] == "quadruped-split" and all(e["ok"] for e in result["expect"])
     for name in ("epoch-1.png", "epoch-2.png", "epoch-3.png", "timeline.png", "trace.jsonl"):
         assert (out / name).stat().st_size > 0
+    physics = json.loads((out / "physics.json").read_text())
+    assert all(e["ok"] for e in physics["expect"]) and physics["physics"]["warnings"] == {}
+    assert (out / "quadruped-split.mp4").stat().st_size > 100_000
+    for name in ("frame.png", "paths.png"):
+        assert (out / name).stat().st_size > 10_000
+    assert not list(out.glob(".conro-*"))  # no temporary file left behind
 
 
 def test_schema_is_printed(capsys):

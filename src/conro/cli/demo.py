@@ -2,7 +2,9 @@
 
 A walking quadruped is cut at its spine; each half goes on as a T-shape doing the butterfly
 stroke; the halves are joined again and walk on as one.  Written: result.json (SPEC
-section 9), trace.jsonl (every event), epoch-N.png and timeline.png.
+section 9), trace.jsonl (every event), epoch-N.png and timeline.png from the simulator;
+then the same scenario in MuJoCo: physics.json, quadruped-split.mp4 (a video that follows
+the robot), frame.png (a still of the two halves) and paths.png (centre-of-mass paths).
 """
 
 from importlib import resources
@@ -12,7 +14,7 @@ from rich.console import Console
 
 from conro.cli.errors import UsageError
 from conro.cli.run import summary, write_atomic
-from conro.present.plots import draw_epochs, draw_timeline
+from conro.present.plots import draw_epochs, draw_paths, draw_timeline
 from conro.scenario import run_scenario
 
 DEFAULT_OUT = "conro-demo"
@@ -42,4 +44,25 @@ def run(args):
     console.print(
         f"written to {outdir}/: result.json, trace.jsonl, " + ", ".join(p.name for p in pictures)
     )
-    return 0 if result.ok else 1
+    ok = result.ok
+    if not args.no_physics:
+        ok = physics(outdir, console) and ok
+    return 0 if ok else 1
+
+
+STILL = 30.0  # a moment when the two halves do the butterfly stroke apart
+
+
+def physics(outdir, console):
+    """The same scenario on the MuJoCo backend, rendered to a video."""
+    import imageio.v2 as imageio
+
+    console.print("the same in MuJoCo physics, rendered offscreen:")
+    video = outdir / "quadruped-split.mp4"
+    result = run_scenario(scenario_text(), physics=True, video=video, stills=(STILL,))
+    summary(result, console)
+    write_atomic(outdir / "physics.json", result.to_json())
+    imageio.imwrite(outdir / "frame.png", result.stills[STILL])
+    draw_paths(result, outdir / "paths.png")
+    console.print(f"written to {outdir}/: physics.json, {video.name}, frame.png, paths.png")
+    return result.ok

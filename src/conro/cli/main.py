@@ -45,6 +45,7 @@ def build_parser():
         metavar="DIR",
         help=f"output directory (default: ./{demo.DEFAULT_OUT}/)",
     )
+    p.add_argument("--no-physics", action="store_true", help="skip the MuJoCo run and its video")
     p.set_defaults(run=demo.run)
     return parser
 

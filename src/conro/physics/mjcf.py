@@ -1,8 +1,10 @@
 """The MuJoCo model of a robot: every module that the run can ever have, a floor, servos,
 and one weld per male connector (switched on and retargeted at run time).
 
-Modules collide with the floor only: neighbours touch at their connectors, and pieces
-that meet are joined by welds, so module-module contact would only cost time.
+Modules collide with the floor and with each other (so that pieces cannot pass through
+one another), but a module's halves do not collide with each other.  Each half's box is
+`clearance` smaller than its nominal size on every side face, so that two welded
+neighbours, whose connectors sit exactly together, do not touch.
 """
 
 import math
@@ -32,6 +34,8 @@ def _v(*xs):
 def build_xml(mm, poses, count):
     """MJCF text for `count` modules; `poses[k]` is (position, yaw) or None (parked)."""
     hl, w, h = mm.half_length, mm.width, mm.height
+    cl = mm.clearance
+    box = _v(hl / 2 - cl, w / 2 - cl, h / 2)
     rng = math.radians(mm.joint_range)
     ts = mm.timestep
     stiff = _v(2 * ts, 1)
@@ -50,7 +54,7 @@ def build_xml(mm, poses, count):
         '<material name="joint" rgba=".2 .2 .2 1"/>',
         "</asset>",
         "<default>",
-        f'<geom contype="1" conaffinity="2" friction="{mm.friction:.6g} 0.005 0.0001"'
+        f'<geom contype="1" conaffinity="3" friction="{mm.friction:.6g} 0.005 0.0001"'
         f' solref="{stiff}"/>',
         f'<joint armature="{mm.armature:.6g}" damping="{mm.joint_damping:.6g}"'
         f' range="{-rng:.6g} {rng:.6g}"/>',
@@ -69,8 +73,7 @@ def build_xml(mm, poses, count):
         out += [
             f'<body name="{body(k)}" pos="{_v(*pos)}" quat="{_v(*yaw_quat(yaw))}">',
             "<freejoint/>",
-            f'<geom type="box" size="{_v(hl / 2, w / 2, h / 2)}" mass="{mm.half_mass:.6g}"'
-            ' material="back"/>',
+            f'<geom type="box" size="{box}" mass="{mm.half_mass:.6g}" material="back"/>',
             f'<body name="{body(k)}l" pos="{_v(jx, 0, 0)}">',
             f'<joint name="{body(k)}p" axis="0 -1 0"/>',
             f'<geom type="box" size="{_v(mm.joint_gap / 2, w / 4, h / 4)}"'
@@ -78,10 +81,14 @@ def build_xml(mm, poses, count):
             f'<body name="{front(k)}">',
             f'<joint name="{body(k)}y" axis="0 0 1"/>',
             f'<geom type="box" pos="{_v(mm.joint_gap / 2 + hl / 2, 0, 0)}"'
-            f' size="{_v(hl / 2, w / 2, h / 2)}" mass="{mm.half_mass:.6g}" material="front"/>',
+            f' size="{box}" mass="{mm.half_mass:.6g}" material="front"/>',
             "</body></body></body>",
         ]
     out.append("</worldbody>")
+    out.append("<contact>")
+    for k in range(count):
+        out.append(f'<exclude body1="{body(k)}" body2="{front(k)}"/>')
+    out.append("</contact>")
     out.append("<actuator>")
     force = _v(-mm.servo_torque, mm.servo_torque)
     for k in range(count):

@@ -13,6 +13,7 @@ DEFAULTS = {
     "width": 0.054,  # ... this wide ...
     "height": 0.044,  # ... and this tall
     "joint_gap": 0.014,  # between the halves, where the pitch and yaw joints sit
+    "clearance": 0.002,  # each half's box is this much inside its connector faces
     "half_mass": 0.05,
     "link_mass": 0.01,
     # servos (hobby-servo like): position control with a torque limit and a top speed

@@ -11,26 +11,41 @@ import mujoco
 import numpy as np
 
 FORMATS = (".mp4", ".gif")
+PALETTE = [
+    np.array(c)
+    for c in ((0.2, 0.45, 0.9), (0.95, 0.55, 0.15), (0.3, 0.75, 0.35), (0.85, 0.3, 0.35))
+]
 
 
 class Recorder:
     """Attach to a PhysicsWorld: renders one frame every `1/fps` simulated seconds · speed."""
 
-    def __init__(self, world, path, fps=20, speed=2.0, width=640, height=400):
+    def __init__(self, world, path, fps=20, speed=2.0, width=640, height=400, stills=()):
+        """speed: simulated seconds per second of video; stills: simulated times whose
+        frames are kept in `self.stills` (for a picture in a report)."""
         self.world = world
         self.path = Path(path)
         if self.path.suffix.lower() not in FORMATS:
             raise ValueError(f"{path}: a video is .mp4 or .gif")
         self.every = speed / fps  # simulated seconds between frames
         self.fps = fps
+        self.want = sorted(stills)
+        self.stills = {}
+        self.count = 0
+        self.tmp = self.path.with_name(".conro-" + self.path.name)
+        self.out = None
         self.renderer = mujoco.Renderer(world.m, height, width)
+        m = world.m  # the two box geoms of each module: (back half, front half)
+        self.geoms = [
+            (m.body_geomadr[b], m.body_geomadr[f])
+            for b, f in zip(world.back_id, world.front_id, strict=True)
+        ]
         self.cam = mujoco.MjvCamera()
         self.cam.type = mujoco.mjtCamera.mjCAMERA_FREE
         self.cam.azimuth = 120.0
         self.cam.elevation = -30.0
         self.look = None
         self.dist = None
-        self.frames = []
         self.next = 0.0
         world.on_step.append(self._step)
 
@@ -53,11 +68,50 @@ class Recorder:
         if world.t_phys + 1e-9 < self.next:
             return
         self.next += self.every
-        self.frames.append(self.frame())
+        picture = self.frame()
+        if self.want and world.t_phys + 1e-9 >= self.want[0]:
+            self.stills[self.want.pop(0)] = picture
+        if self.out is None:
+            self.out = self._open()
+        self.out.append_data(picture)
+        self.count += 1
+
+    def _open(self):
+        import imageio.v2 as imageio
+
+        if self.path.suffix.lower() == ".gif":
+            return imageio.get_writer(self.tmp, format="GIF", duration=1.0 / self.fps, loop=0)
+        return imageio.get_writer(
+            self.tmp,
+            format="FFMPEG",
+            fps=self.fps,
+            codec="libx264",
+            quality=6,
+            macro_block_size=8,
+        )
+
+    def _colour(self):
+        """Each piece of the robot in its own colour, so that a cut shows."""
+        w = self.world
+        seen = set()
+        piece = 0
+        for i in range(len(w.names)):
+            if i in seen or not w.present[i]:
+                continue
+            members = w._piece(i)
+            seen |= members
+            base = PALETTE[piece % len(PALETTE)]
+            piece += 1
+            for j in members:
+                back, front = self.geoms[w.slot[j]]
+                dim = 1.0 if w.alive[j] else 0.35  # a failed module goes dark
+                w.m.geom_rgba[back, :3] = base * 0.75 * dim
+                w.m.geom_rgba[front, :3] = np.minimum(1.0, base * 1.15) * dim
 
     def frame(self):
         """The picture now, as an (height, width, 3) uint8 array."""
         self._aim()
+        self._colour()
         r = self.renderer
         r.update_scene(self.world.d, camera=self.cam)
         r.scene.flags[mujoco.mjtRndFlag.mjRND_SHADOW] = 0
@@ -65,30 +119,24 @@ class Recorder:
         return r.render().copy()
 
     def write(self):
-        """Write the frames to the file (through a temporary name: never half a video)."""
-        import imageio.v2 as imageio
-
-        tmp = self.path.with_name(".conro-" + self.path.name)
+        """Finish the file (frames went to a temporary name: never half a video)."""
         try:
-            if self.path.suffix.lower() == ".gif":
-                imageio.mimsave(tmp, self.frames, format="GIF", duration=1.0 / self.fps, loop=0)
-            else:
-                with imageio.get_writer(
-                    tmp,
-                    format="FFMPEG",
-                    fps=self.fps,
-                    codec="libx264",
-                    quality=6,
-                    macro_block_size=8,
-                ) as out:
-                    for f in self.frames:
-                        out.append_data(f)
-            tmp.replace(self.path)
+            if self.out is not None:
+                self.out.close()
+                self.tmp.replace(self.path)
         finally:
-            if tmp.exists():
-                tmp.unlink()
-        self.renderer.close()
+            if self.tmp.exists():
+                self.tmp.unlink()
+            self.renderer.close()
         return self.path
+
+    def abandon(self):
+        """The run failed: leave no file behind."""
+        if self.out is not None:
+            self.out.close()
+        if self.tmp.exists():
+            self.tmp.unlink()
+        self.renderer.close()
 
 
 __all__ = ["FORMATS", "Recorder"]

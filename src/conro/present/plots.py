@@ -154,16 +154,24 @@ def draw_timeline(result, path):
 
 def draw_paths(result, path):
     """Top view of every component's centre-of-mass path, epoch by epoch (physics runs)."""
-    fig, ax = plt.subplots(figsize=(6, 5))
-    for k, epoch in enumerate(result.epochs):
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    colours = plt.get_cmap("tab10")
+    k = 0
+    for epoch in result.epochs:
         for comp in epoch["components"]:
             pts = comp.get("path") or []
             if len(pts) < 2:
                 continue
             xs = [p[1] for p in pts]
             ys = [p[2] for p in pts]
-            colour = GAIT_COLOURS.get(comp["gait"], "#7f7f7f")
-            ax.plot(xs, ys, color=colour, lw=1.5)
+            colour = colours(k % 10)
+            k += 1
+            mods = comp["modules"]
+            who = " ".join(mods) if len(mods) <= 4 else f"{mods[0]}…{mods[-1]} ({len(mods)})"
+            speed = comp.get("speed_cm_per_min")
+            label = f"{epoch['start']:g}–{epoch['end']:g} s, {who}: {comp['gait'] or '-'}"
+            label += "" if speed is None else f", {speed:.0f} cm/min"
+            ax.plot(xs, ys, color=colour, lw=1.8, label=label)
             ax.plot(xs[0], ys[0], "o", color=colour, ms=4)
             ax.annotate(
                 "",
@@ -171,16 +179,12 @@ def draw_paths(result, path):
                 (xs[-2], ys[-2]),
                 arrowprops={"arrowstyle": "->", "color": colour},
             )
-            speed = comp.get("speed_cm_per_min")
-            label = f"{k}: {comp['gait'] or '-'}" + (
-                "" if speed is None else f" {speed:.0f} cm/min"
-            )
-            ax.text(xs[-1], ys[-1], " " + label, fontsize=7, va="center")
     ax.set_aspect("equal", adjustable="datalim")
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
     ax.set_title(f"{result.loaded.model.name}: centre-of-mass paths (dot: epoch start)", fontsize=9)
     ax.grid(alpha=0.3)
+    ax.legend(fontsize=7, loc="best")
     fig.tight_layout()
     fig.savefig(path, dpi=90)
     plt.close(fig)

@@ -143,7 +143,9 @@ def _world(loaded, trace, physics):
     return PhysicsWorld(robot.modules, links, loaded.params, model=physics, extra=extra, **kw)
 
 
-def run_scenario(source, trace=False, progress=None, physics=None, video=None, setup=None):
+def run_scenario(
+    source, trace=False, progress=None, physics=None, video=None, setup=None, stills=()
+):
     """Run a scenario (a path, a YAML string, a dict, or what load_scenario returned);
     returns its Result.
 
@@ -152,6 +154,7 @@ def run_scenario(source, trace=False, progress=None, physics=None, video=None, s
     physics: True (or a physics ModuleModel) runs on the MuJoCo backend whatever the file
     says; video: a .mp4 or .gif path to render the run to (implies physics).
     setup: called as setup(world) before the run, to schedule more (world.schedule).
+    stills: simulated times whose video frames are kept in result.stills (arrays).
     """
     loaded = source if isinstance(source, Loaded) else load_scenario(source)
     if physics is True or (physics is None and video is not None):
@@ -167,7 +170,7 @@ def run_scenario(source, trace=False, progress=None, physics=None, video=None, s
     if video is not None:
         from ..physics.video import Recorder
 
-        recorder = Recorder(world, video)
+        recorder = Recorder(world, video, stills=stills)
     log = EpochLog(world, loaded.rules)
     _schedule(world, loaded)
     checks = []
@@ -180,12 +183,18 @@ def run_scenario(source, trace=False, progress=None, physics=None, video=None, s
             world.run(until * k / STEPS)
             if progress is not None:
                 progress(world.engine.now, until)
+    except BaseException:
+        if recorder is not None:
+            recorder.abandon()
+        raise
     finally:
         world.release()
     epochs = log.finish(until)
     if recorder is not None:
         recorder.write()
-    return Result(loaded, world, epochs, checks, log.drawings, physics)
+    result = Result(loaded, world, epochs, checks, log.drawings, physics)
+    result.stills = {} if recorder is None else recorder.stills
+    return result
 
 
 # Without --trace, keep only the notes a reader of the result wants to look up.
