@@ -10,8 +10,11 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 from conro.cli.main import main
+from conro.model.random_shapes import random_tree
 from conro.physics.geometry import connector_frame
 from conro.scenario import ScenarioError, run_scenario
 
@@ -272,3 +275,64 @@ def test_a_plan_whose_docks_are_out_of_reach_fails_cleanly_with_physics():
         (["m1", "m2", "m3", "m4"], "move"),
         (["m5", "m6", "m7"], None),
     ]
+
+
+def test_fail_remove_and_add_with_physics():
+    sc = scenario(
+        "snake:4",
+        until=40.0,
+        events=[
+            {"at": 10.0, "fail": "m4"},
+            {"at": 15.0, "remove": "m4"},
+            {"at": 20.0, "add": {"module": "m5", "links": ["m3.f-m5.b"]}},
+        ],
+    )
+    at_15 = {}
+
+    def look(world, t):
+        at_15["m4"] = world.com(world.index["m4"])
+        at_15["limp"] = float(world.m.actuator_gainprm[world.slot[world.index["m4"]] * 2, 0])
+
+    result = run_scenario(sc, setup=lambda w: w.schedule(15.0, "call", look))
+    assert result.world.warnings() == {}
+    w = result.world
+    assert at_15["limp"] == 0.0  # the failed module's servos went limp
+    assert abs(w.com(w.index["m4"])[1]) > 10.0  # removed: taken off the floor (parked)
+    assert connector_gap(w, w.index["m3"], 3, w.index["m5"]) < 0.002  # added: docked by hand
+    last = result.to_dict()["epochs"][-1]["components"]
+    assert [c["modules"] for c in last] == [["m1", "m2", "m3", "m5"]]
+    assert last[0]["gait"] == "caterpillar" and last[0]["displacement_m"] > 0.05
+
+
+@settings(max_examples=6, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(n=st.integers(2, 9), seed=st.integers(0, 10_000), cut=st.integers(0, 100))
+def test_random_robots_cut_and_rejoined_stay_sound(n, seed, cut):
+    """Any tree: it moves, one link is cut and put back by hand; the physics stays finite
+    and warning-free, and at the end every link is a stiff weld with its connectors
+    together, and every module agrees on one task."""
+    robot = random_tree(n, seed)
+    link = robot.link_objects()[cut % len(robot.link_objects())]
+    sc = {
+        "name": "random",
+        "robot": {"modules": robot.modules, "links": robot.links},
+        "physics": COARSE,
+        "until": 16.0,
+        "events": [
+            {"at": 1.0, "task": {"module": robot.modules[0], "name": "move"}},
+            {"at": 6.0, "detach": str(link)},
+            {"at": 10.0, "attach": str(link)},
+        ],
+    }
+    result = run_scenario(sc)
+    w = result.world
+    assert w.warnings() == {}
+    assert np.isfinite(w.d.qpos).all()
+    for i in range(n):
+        for c in (1, 2, 3):
+            q = w.peer[i * 4 + c]
+            weld = w.weld_id[(w.slot[i], c)]
+            assert bool(w.d.eq_active[weld]) == (q >= 0)
+            if q >= 0:
+                assert connector_gap(w, i, c, q >> 2) < 0.003
+    (last,) = result.to_dict()["epochs"][-1]["components"]
+    assert last["task"] == "move"
