@@ -32,6 +32,7 @@ bench: $(STAMP)
 	$(BIN)/python bench/probing.py
 	$(BIN)/python bench/negotiation.py
 	$(BIN)/python bench/recovery.py
+	$(BIN)/python bench/physics.py
 
 clean:
 	rm -rf $(VENV) .mpy conro-demo .pytest_cache

@@ -336,3 +336,25 @@ def test_random_robots_cut_and_rejoined_stay_sound(n, seed, cut):
                 assert connector_gap(w, i, c, q >> 2) < 0.003
     (last,) = result.to_dict()["epochs"][-1]["components"]
     assert last["task"] == "move"
+
+
+def test_every_physics_parameter_is_documented():
+    from conro.physics.model import DEFAULTS
+
+    doc = (Path(__file__).resolve().parent.parent / "docs" / "physics.md").read_text()
+    for key, value in DEFAULTS.items():
+        assert f"| `{key}` | {value:g} |" in doc, key
+
+
+def test_hardware_like_caterpillar_is_near_the_robots_30_cm_per_min_and_the_tuned_beats_it():
+    from importlib import resources
+
+    from conro.physics.model import HARDWARE
+
+    tuned = str(resources.files("conro.data").joinpath("caterpillar-tuned.yaml"))
+    sc = scenario("snake:10", **HARDWARE)
+    del sc["physics"]["timestep"], sc["physics"]["control_period"]  # the default timestep
+    hardware = only_component(run_scenario(sc))["speed_cm_per_min"]
+    faster = only_component(run_scenario(dict(sc, rules=tuned)))["speed_cm_per_min"]
+    assert 20.0 <= hardware <= 45.0
+    assert faster > 2 * hardware
