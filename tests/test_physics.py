@@ -8,6 +8,7 @@ import json
 import math
 from pathlib import Path
 
+import mujoco
 import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
@@ -185,8 +186,10 @@ def dock_notes(result):
     ]
 
 
-def test_self_dock_inside_the_capture_range_succeeds():
-    result = run_scenario(SELF_DOCK)
+@pytest.mark.parametrize("angle", [0.0, 20.0])
+def test_self_dock_inside_the_capture_range_succeeds(angle):
+    setup = None if not angle else (lambda w: w.schedule(1.2, "call", turned(angle)))
+    result = run_scenario(SELF_DOCK, setup=setup)
     notes = dock_notes(result)
     assert ("dock", (3, True)) in notes and notes[-1][0] == "plan_done"
     last = result.to_dict()["epochs"][-1]["components"]
@@ -195,12 +198,40 @@ def test_self_dock_inside_the_capture_range_succeeds():
     assert connector_gap(result.world, 0, 3, 1) < 0.002
 
 
-def test_self_dock_outside_the_capture_range_fails_and_the_controller_hears_it():
-    def push_away(world, t):  # between the undock (t = 1) and the dock (t = 1.5)
-        k = world.slot[world.index["m2"]]
-        world.d.qpos[world.qadr[k]] += 0.10  # 10 cm further along x
+def push_away(world, t):  # 10 cm further along x: out of the capture distance
+    k = world.slot[world.index["m2"]]
+    world.d.qpos[world.qadr[k]] += 0.10
 
-    result = run_scenario(SELF_DOCK, setup=lambda w: w.schedule(1.2, "call", push_away))
+
+def turned(degrees):
+    """m2 turned about the vertical through its own back connector (distance stays 0)."""
+
+    def turn(world, t):
+        k = world.slot[world.index["m2"]]
+        a = world.qadr[k]
+        body = world.back_id[k]
+        point, _ = connector_frame(world.mm, 0)
+        rot = world.d.xmat[body].reshape(3, 3)
+        at = world.d.xpos[body] + rot @ point
+        half = math.radians(degrees) / 2
+        q = np.array((math.cos(half), 0.0, 0.0, math.sin(half)))
+        new = np.zeros(4)
+        mujoco.mju_mulQuat(new, q, world.d.qpos[a + 3 : a + 7].copy())
+        world.d.qpos[a + 3 : a + 7] = new
+        turned_rot = np.zeros(9)
+        mujoco.mju_quat2Mat(turned_rot, new)
+        world.d.qpos[a : a + 3] = at - turned_rot.reshape(3, 3) @ point
+
+    return turn
+
+
+turn_away = turned(90.0)  # out of the capture angle, right at the connector
+
+
+@pytest.mark.parametrize("move", [push_away, turn_away])
+def test_self_dock_outside_the_capture_range_fails_and_the_controller_hears_it(move):
+    # between the undock (t = 1) and the dock (t = 1.5), m2 is moved out of reach
+    result = run_scenario(SELF_DOCK, setup=lambda w: w.schedule(1.2, "call", move))
     notes = dock_notes(result)
     assert ("dock", (3, False)) in notes and notes[-1][0] == "plan_failed"
     last = result.to_dict()["epochs"][-1]["components"]
@@ -358,3 +389,18 @@ def test_hardware_like_caterpillar_is_near_the_robots_30_cm_per_min_and_the_tune
     faster = only_component(run_scenario(dict(sc, rules=tuned)))["speed_cm_per_min"]
     assert 20.0 <= hardware <= 45.0
     assert faster > 2 * hardware
+
+
+def test_cli_says_so_when_offscreen_rendering_is_not_available(tmp_path, capsys, monkeypatch):
+    import conro.physics.video as video
+
+    def no_gl(*args):
+        raise RuntimeError("no EGL display")
+
+    monkeypatch.setattr(video.mujoco, "Renderer", no_gl)
+    path = tmp_path / "s.yaml"
+    path.write_text(json.dumps(scenario("snake:2", until=2.0)))
+    out = tmp_path / "v.mp4"
+    assert main(["run", str(path), "--video", str(out)]) == 2
+    assert "offscreen rendering is not available" in capsys.readouterr().err
+    assert not list(tmp_path.glob("*.mp4")) and not list(tmp_path.glob(".conro-*"))

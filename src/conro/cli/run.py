@@ -13,6 +13,7 @@ from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 from rich.table import Table
 
 from conro.cli.errors import UsageError
+from conro.physics.errors import PhysicsError, RenderError
 from conro.scenario import ScenarioError, load_scenario, run_scenario
 
 EXIT_CHECK_FAILED = 1
@@ -110,13 +111,16 @@ def run(args):
         def progress(t, until):
             bar.update(job, completed=t / until, t=f"{t:.1f} of {until:g} s")
 
-        result = run_scenario(
-            loaded,
-            trace=args.trace is not None,
-            progress=progress,
-            physics=True if args.physics else None,
-            video=args.video,
-        )
+        try:
+            result = run_scenario(
+                loaded,
+                trace=args.trace is not None,
+                progress=progress,
+                physics=True if args.physics else None,
+                video=args.video,
+            )
+        except (RenderError, PhysicsError) as e:  # cannot render, or a NaN
+            raise UsageError(str(e)) from None
     summary(result, console)
     if args.out:
         write_atomic(args.out, result.to_json())

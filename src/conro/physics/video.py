@@ -5,16 +5,36 @@ is needed.  Shadows are off: software GL draws them with speckles.  The camera l
 centre of the modules in the robot and backs off as the pieces spread apart.
 """
 
+import os
+import sys
 from pathlib import Path
 
 import mujoco
 import numpy as np
+
+from .errors import RenderError
 
 FORMATS = (".mp4", ".gif")
 PALETTE = [
     np.array(c)
     for c in ((0.2, 0.45, 0.9), (0.95, 0.55, 0.15), (0.3, 0.75, 0.35), (0.85, 0.3, 0.35))
 ]
+
+
+def _prefer_headless():
+    """Use EGL when mujoco was imported before conro.physics could ask for it (so that it
+    chose GLFW) and there is no display for GLFW anyway."""
+    if not sys.platform.startswith("linux") or os.environ.get("DISPLAY"):
+        return
+    try:
+        from mujoco.rendering.classic import gl_context
+    except ImportError:  # older mujoco
+        from mujoco import gl_context
+    current = getattr(gl_context, "GLContext", None)
+    if current is None or current.__module__ == "mujoco.glfw":
+        from mujoco.egl import GLContext
+
+        gl_context.GLContext = GLContext
 
 
 class Recorder:
@@ -34,7 +54,14 @@ class Recorder:
         self.count = 0
         self.tmp = self.path.with_name(".conro-" + self.path.name)
         self.out = None
-        self.renderer = mujoco.Renderer(world.m, height, width)
+        _prefer_headless()
+        try:
+            self.renderer = mujoco.Renderer(world.m, height, width)
+        except Exception as e:  # no GL context: say what is missing, once
+            raise RenderError(
+                f"offscreen rendering is not available ({e}); it needs EGL (libEGL, e.g."
+                " Mesa) or another backend through MUJOCO_GL=osmesa"
+            ) from None
         m = world.m  # the two box geoms of each module: (back half, front half)
         self.geoms = [
             (m.body_geomadr[b], m.body_geomadr[f])
@@ -139,4 +166,4 @@ class Recorder:
         self.renderer.close()
 
 
-__all__ = ["FORMATS", "Recorder"]
+__all__ = ["FORMATS", "Recorder", "RenderError"]

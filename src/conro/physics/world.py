@@ -22,14 +22,11 @@ import numpy as np
 from ..core.joints import step_to_deg
 from ..core.ports import B
 from ..sim.world import World
+from .errors import PhysicsError
 from .geometry import connector_at, connector_frame, mate_pose, yaw_quat
 from .mjcf import PARK, body, build_xml, front, weld
 from .model import ModuleModel
 from .motion import Motion
-
-
-class PhysicsError(RuntimeError):
-    """The physics went wrong (a NaN): the run cannot be trusted."""
 
 
 def _heading(xmat):
