@@ -404,3 +404,23 @@ def test_cli_says_so_when_offscreen_rendering_is_not_available(tmp_path, capsys,
     assert main(["run", str(path), "--video", str(out)]) == 2
     assert "offscreen rendering is not available" in capsys.readouterr().err
     assert not list(tmp_path.glob("*.mp4")) and not list(tmp_path.glob(".conro-*"))
+
+
+def test_a_failed_module_removed_and_added_again_gets_working_servos():
+    sc = scenario(
+        "snake:3",
+        until=30.0,
+        events=[
+            {"at": 8.0, "fail": "m3"},
+            {"at": 10.0, "remove": "m3"},
+            {"at": 15.0, "add": {"module": "m3", "links": ["m2.f-m3.b"]}},
+        ],
+    )
+    result = run_scenario(sc)
+    w = result.world
+    k = w.slot[w.index["m3"]]
+    assert list(w.m.actuator_gainprm[2 * k : 2 * k + 2, 0]) == [w.mm.servo_kp] * 2
+    assert connector_gap(w, w.index["m2"], 3, w.index["m3"]) < 0.002
+    (last,) = result.to_dict()["epochs"][-1]["components"]
+    assert last["modules"] == ["m1", "m2", "m3"] and last["gait"] == "caterpillar"
+    assert last["displacement_m"] > 0.05

@@ -23,7 +23,7 @@ from ..core.joints import step_to_deg
 from ..core.ports import B
 from ..sim.world import World
 from .errors import PhysicsError
-from .geometry import connector_at, connector_frame, mate_pose, yaw_quat
+from .geometry import connector_at, connector_frame, layout, mate_pose, yaw_quat
 from .mjcf import PARK, body, build_xml, front, weld
 from .model import ModuleModel
 from .motion import Motion
@@ -54,8 +54,6 @@ class PhysicsWorld(World):
     ):
         """As World, plus `model` (a ModuleModel) and `extra`: names of modules that
         scenario events will add later (MuJoCo's model is built once, for all of them)."""
-        from .geometry import layout
-
         self.mm = mm = model if model is not None else ModuleModel()
         modules = list(modules)
         links = list(links)
@@ -92,8 +90,21 @@ class PhysicsWorld(World):
         if name not in self.slot_of:
             raise ValueError(f"module {name} was not declared to the physics host (extra=)")
         i = super()._new_module(name, t)
-        self.slot.append(self.slot_of[name])
+        k = self.slot_of[name]
+        self.slot.append(k)
+        if not self._building:  # a module added (perhaps again): fresh servos, straight
+            self._servos(k, on=True)
+            self.target[2 * k : 2 * k + 2] = 0.0
+            self.d.ctrl[2 * k : 2 * k + 2] = 0.0
+            for joint in ("p", "y"):
+                self.d.qpos[self.m.joint(body(k) + joint).qposadr[0]] = 0.0
         return i
+
+    def _servos(self, k, on):
+        """Servos of physics slot k: holding (position control) or limp (damping only)."""
+        for a in (2 * k, 2 * k + 1):
+            self.m.actuator_gainprm[a, 0] = self.mm.servo_kp if on else 0.0
+            self.m.actuator_biasprm[a, 1] = -self.mm.servo_kp if on else 0.0
 
     def _attach(self, a, ca, b, cb):
         pa, pb = self._port(a, ca), self._port(b, cb)
@@ -245,9 +256,7 @@ class PhysicsWorld(World):
         if what == "remove":
             self._park(self.index[arg])
         elif what == "fail":
-            for a in (self.slot[self.index[arg]] * 2, self.slot[self.index[arg]] * 2 + 1):
-                self.m.actuator_gainprm[a, 0] = 0.0  # limp: no stiffness, damping stays
-                self.m.actuator_biasprm[a, 1] = 0.0
+            self._servos(self.slot[self.index[arg]], on=False)
 
     def _park(self, i):
         k = self.slot[i]
