@@ -6,6 +6,8 @@ measures the speeds at the default timestep.  Speeds agree within a few per cent
 
 import json
 import math
+import subprocess
+import sys
 from pathlib import Path
 
 import mujoco
@@ -15,8 +17,12 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from conro.cli.main import main
+from conro.core.params import LinkParams
+from conro.core.tasks import make_task
+from conro.model import configuration
 from conro.model.random_shapes import random_tree
 from conro.physics.geometry import connector_frame
+from conro.rules import default_rules
 from conro.scenario import ScenarioError, run_scenario
 
 SCENARIOS = Path(__file__).resolve().parent.parent / "scenarios"
@@ -424,3 +430,74 @@ def test_a_failed_module_removed_and_added_again_gets_working_servos():
     (last,) = result.to_dict()["epochs"][-1]["components"]
     assert last["modules"] == ["m1", "m2", "m3"] and last["gait"] == "caterpillar"
     assert last["displacement_m"] > 0.05
+
+
+def test_the_control_period_is_a_whole_number_of_timesteps():
+    from conro.physics.model import ModuleModel
+
+    assert ModuleModel(timestep=0.002).substeps == 4
+    with pytest.raises(ValueError, match="whole number of timesteps"):
+        ModuleModel(timestep=0.004, control_period=0.01)
+    sc = scenario("snake:2")
+    sc["physics"] = {"timestep": 0.003}
+    with pytest.raises(ScenarioError, match="whole number"):
+        run_scenario(sc)
+
+
+def test_physics_time_is_mujocos_time_and_independent_of_how_the_run_is_split():
+    from conro.physics.world import PhysicsWorld
+    from conro.sim.build import link_ports
+
+    def world():
+        cfg = configuration("snake:3")
+        links = [link_ports(x) for x in cfg.iter_links()]
+        w = PhysicsWorld(cfg.modules, links, LinkParams(), seed=2, rules=default_rules())
+        w.schedule(0.5, "task", ("m1", make_task("move")))
+        return w
+
+    a, b = world(), world()
+    a.run(3.0)
+    for t in (0.123, 1.0, 1.37, 2.5001, 3.0):
+        b.run(t)
+    assert a.d.time == pytest.approx(3.0) and a.t_phys == pytest.approx(a.d.time)
+    assert (a.d.qpos == b.d.qpos).all()
+
+
+def test_unstable_physics_stops_the_run_with_a_clear_error():
+    from conro.physics.errors import PhysicsError
+
+    def kick(world, t):
+        world.d.qvel[:] = np.nan
+
+    with pytest.raises(PhysicsError, match="unstable"):
+        run_scenario(scenario("snake:2", until=3.0), setup=lambda w: w.schedule(1.0, "call", kick))
+
+
+def test_a_run_that_fails_midway_leaves_no_video(tmp_path):
+    def fail(world, t):
+        raise RuntimeError("stop here")
+
+    video = tmp_path / "v.mp4"
+    with pytest.raises(RuntimeError, match="stop here"):
+        run_scenario(
+            scenario("snake:2", until=4.0),
+            video=video,
+            setup=lambda w: w.schedule(2.0, "call", fail),
+        )
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_results_repeat_byte_for_byte_in_separate_processes():
+    code = (
+        "import json, sys; sys.path.insert(0, 'tests'); from test_physics import scenario;"
+        "from conro.scenario import run_scenario;"
+        "print(run_scenario(scenario('quadruped', at='s1', until=6.0)).to_json())"
+    )
+    root = Path(__file__).resolve().parent.parent
+    runs = [
+        subprocess.run(
+            [sys.executable, "-c", code], cwd=root, capture_output=True, check=True
+        ).stdout
+        for _ in range(2)
+    ]
+    assert runs[0] == runs[1] and b'"displacement_m"' in runs[0]

@@ -7,6 +7,7 @@ then the same scenario in MuJoCo: physics.json, quadruped-split.mp4 (a video tha
 the robot), frame.png (a still of the two halves) and paths.png (centre-of-mass paths).
 """
 
+import os
 from importlib import resources
 from pathlib import Path
 
@@ -14,6 +15,7 @@ from rich.console import Console
 
 from conro.cli.errors import UsageError
 from conro.cli.run import summary, write_atomic
+from conro.physics.errors import RenderError
 from conro.present.plots import draw_epochs, draw_paths, draw_timeline
 from conro.scenario import run_scenario
 
@@ -54,15 +56,39 @@ STILL = 30.0  # a moment when the two halves do the butterfly stroke apart
 
 
 def physics(outdir, console):
-    """The same scenario on the MuJoCo backend, rendered to a video."""
-    import imageio.v2 as imageio
-
+    """The same scenario on the MuJoCo backend, rendered to a video if this machine can."""
     console.print("the same in MuJoCo physics, rendered offscreen:")
     video = outdir / "quadruped-split.mp4"
-    result = run_scenario(scenario_text(), physics=True, video=video, stills=(STILL,))
+    try:
+        result = run_scenario(scenario_text(), physics=True, video=video, stills=(STILL,))
+    except RenderError as e:
+        console.print(f"[yellow]no video: {e}[/yellow]")
+        video = None
+        result = run_scenario(scenario_text(), physics=True)
     summary(result, console)
     write_atomic(outdir / "physics.json", result.to_json())
-    imageio.imwrite(outdir / "frame.png", result.stills[STILL])
-    draw_paths(result, outdir / "paths.png")
-    console.print(f"written to {outdir}/: physics.json, {video.name}, frame.png, paths.png")
+    written = ["physics.json"]
+    if video is not None:
+        save_atomic(outdir / "frame.png", lambda p: _still(result.stills[STILL], p))
+        written += [video.name, "frame.png"]
+    save_atomic(outdir / "paths.png", lambda p: draw_paths(result, p))
+    written.append("paths.png")
+    console.print(f"written to {outdir}/: " + ", ".join(written))
     return result.ok
+
+
+def _still(picture, path):
+    import imageio.v2 as imageio
+
+    imageio.imwrite(path, picture, format="PNG")
+
+
+def save_atomic(path, draw):
+    """Draw a picture into a temporary file beside `path`, then put it in place."""
+    tmp = path.with_name(".conro-" + path.name)
+    try:
+        draw(tmp)
+        os.replace(tmp, path)
+    finally:
+        if tmp.exists():
+            tmp.unlink()

@@ -7,7 +7,10 @@ joints, welds and docking made physical), `motion.py` records centre-of-mass pat
 """
 
 import os
+import sys
 
-# Offscreen rendering needs a GL backend chosen before mujoco is first imported; EGL works
-# with the machine's Mesa and needs no display.  A user's own choice is kept.
-os.environ.setdefault("MUJOCO_GL", "egl")
+# Offscreen rendering needs a GL backend chosen before mujoco is first imported.  On a
+# Linux machine without a display that is EGL (Mesa has it); elsewhere mujoco's own
+# choice stands, and a user's MUJOCO_GL is always kept.
+if sys.platform.startswith("linux") and not os.environ.get("DISPLAY"):
+    os.environ.setdefault("MUJOCO_GL", "egl")

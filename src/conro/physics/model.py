@@ -34,7 +34,7 @@ DEFAULTS = {
     "hand_gap": 0.01,  # an external attach brings the connectors this close, then welds
     # numerics
     "timestep": 0.004,
-    "control_period": 0.01,  # controllers and physics meet every this many seconds
+    "control_period": 0.008,  # controllers and physics meet this often (whole timesteps)
     "sample_period": 0.25,  # centre-of-mass samples for paths
 }
 
@@ -55,8 +55,13 @@ class ModuleModel:
             if not isinstance(value, (int, float)) or isinstance(value, bool) or value <= 0:
                 raise ValueError(f"physics parameter {key!r} must be a positive number")
         self.values = dict(DEFAULTS, **{k: float(v) for k, v in overrides.items()})
-        if self.values["control_period"] < self.values["timestep"]:
-            raise ValueError("physics parameter 'control_period' is shorter than 'timestep'")
+        period, step = self.values["control_period"], self.values["timestep"]
+        ratio = period / step
+        if ratio < 1.0 - 1e-9 or abs(ratio - round(ratio)) > 1e-6:
+            raise ValueError(
+                "physics parameter 'control_period' must be a whole number of timesteps"
+                f" ({period:g} s is {ratio:.3g} timesteps of {step:g} s)"
+            )
 
     def __getattr__(self, key):
         try:
@@ -66,8 +71,8 @@ class ModuleModel:
 
     @property
     def substeps(self):
-        """Physics steps per control period."""
-        return max(1, round(self.control_period / self.timestep))
+        """Physics steps per control period (a whole number: checked on creation)."""
+        return round(self.control_period / self.timestep)
 
     @property
     def module_length(self):

@@ -32,8 +32,12 @@ class Motion:
         w = self.world
         if self.times[-1] < w.t_phys:
             self.sample(w.t_phys)
-        first = bisect.bisect_left(self.times, start - w.mm.control_period - 1e-9)
-        last = bisect.bisect_right(self.times, end + 1e-9) - 1
+        # Events are handled at the end of a control period, so the sample taken when an
+        # epoch closes is at most one period after its nominal end (and the next epoch's
+        # first sample is that one, or the one a hand move redid at the same time).
+        period = w.mm.control_period
+        first = bisect.bisect_left(self.times, start - 1e-9)
+        last = bisect.bisect_right(self.times, end + period - 1e-9) - 1
         slots = [w.slot[i] for i in comp]
         path = []
         for k in range(first, last + 1):

@@ -28,6 +28,12 @@ from .mjcf import PARK, body, build_xml, front, weld
 from .model import ModuleModel
 from .motion import Motion
 
+_UNSTABLE = (
+    int(mujoco.mjtWarning.mjWARN_BADQACC),
+    int(mujoco.mjtWarning.mjWARN_BADQVEL),
+    int(mujoco.mjtWarning.mjWARN_BADQPOS),
+)
+
 
 def _heading(xmat):
     return math.atan2(xmat[3], xmat[0])  # the body's x axis, seen from above
@@ -57,7 +63,7 @@ class PhysicsWorld(World):
         self.mm = mm = model if model is not None else ModuleModel()
         modules = list(modules)
         links = list(links)
-        every = modules + [m for m in extra if m not in modules]
+        every = modules + [m for m in dict.fromkeys(extra) if m not in modules]
         self.slot_of = {name: k for k, name in enumerate(every)}
         self._poses = poses = layout(mm, modules, links)
         self.m = m = mujoco.MjModel.from_xml_string(
@@ -97,7 +103,10 @@ class PhysicsWorld(World):
             self.target[2 * k : 2 * k + 2] = 0.0
             self.d.ctrl[2 * k : 2 * k + 2] = 0.0
             for joint in ("p", "y"):
-                self.d.qpos[self.m.joint(body(k) + joint).qposadr[0]] = 0.0
+                j = self.m.joint(body(k) + joint)
+                self.d.qpos[j.qposadr[0]] = 0.0
+                self.d.qvel[j.dofadr[0]] = 0.0
+            self._beside(i)
         return i
 
     def _servos(self, k, on):
@@ -224,6 +233,7 @@ class PhysicsWorld(World):
         mat = d.xmat[own[k]].reshape(3, 3)
         here = d.xpos[own[k]] + mat @ point
         facing = mat @ normal
+        up = mat[:, 2]
         best, best_dist = None, mm.capture_distance
         cos_limit = math.cos(math.radians(mm.capture_angle))
         for j in range(len(self.names)):
@@ -236,7 +246,11 @@ class PhysicsWorld(World):
                 p, n = connector_frame(mm, cj)
                 mj = d.xmat[bid].reshape(3, 3)
                 dist = float(np.linalg.norm(d.xpos[bid] + mj @ p - here))
-                if dist <= best_dist and -float(facing @ (mj @ n)) >= cos_limit:
+                if (
+                    dist <= best_dist
+                    and -float(facing @ (mj @ n)) >= cos_limit  # facing each other
+                    and float(up @ mj[:, 2]) >= cos_limit  # and the same way up
+                ):
                     best, best_dist = (j, cj), dist
         return best
 
@@ -257,6 +271,18 @@ class PhysicsWorld(World):
             self._park(self.index[arg])
         elif what == "fail":
             self._servos(self.slot[self.index[arg]], on=False)
+
+    def _beside(self, i):
+        """Set a newly added module on the floor beside the robot (its links, if any,
+        then bring it to its partner by hand)."""
+        k = self.slot[i]
+        live = [self.slot[j] for j in range(len(self.names)) if self.present[j] and j != i]
+        pts = self.d.xpos[self.back_id[live]] if live else np.zeros((1, 3))
+        a, v = self.qadr[k], self.vadr[k]
+        x, y = float(pts[:, 0].mean()), float(pts[:, 1].max()) + 3 * self.mm.module_length
+        self.d.qpos[a : a + 7] = (x, y, self.mm.height / 2, 1, 0, 0, 0)
+        self.d.qvel[v : v + 6] = 0.0
+        mujoco.mj_kinematics(self.m, self.d)
 
     def _park(self, i):
         k = self.slot[i]
@@ -279,23 +305,34 @@ class PhysicsWorld(World):
                     m.eq_solref[w, 0] = mm.weld_soft * (self.stiff / mm.weld_soft) ** f
         mujoco.mj_step(m, d, mm.substeps)
         self.steps += 1
-        self.t_phys = self.steps * mm.control_period
+        self.t_phys = self.steps * mm.control_period  # a whole number of timesteps
         self.motion_log.tick(self.t_phys)
         for f in self.on_step:
             f(self)
 
     def run(self, until):
-        """Advance physics and events together up to time `until`."""
+        """Advance physics and events together to the first control moment >= `until`.
+
+        Events are handled in whole control periods, right after the physics reaches the
+        period's end, so that the result does not depend on how a run is split into
+        calls (events of a period are never handled before the physics has got there)."""
         n = 0
         period = self.mm.control_period
-        while (self.steps + 1) * period <= until + 1e-9:
+        while self.steps * period < until - 1e-9:
             self._physics_period()
-            if not np.isfinite(self.d.qpos).all():
-                raise PhysicsError(f"physics became NaN at t = {self.t_phys:.3f} s")
+            self._check()
             n += super().run(self.t_phys)
-        if self.engine.now < until:
-            n += super().run(until)
         return n
+
+    def _check(self):
+        """Stop at the first sign of unstable physics (MuJoCo would quietly reset)."""
+        bad = self.d.warning
+        for w in _UNSTABLE:
+            if bad[w].number:
+                raise PhysicsError(
+                    f"the physics became unstable ({mujoco.mjtWarning(w).name}) at"
+                    f" t = {self.t_phys:.3f} s; try a smaller timestep"
+                )
 
     def warnings(self):
         """{MuJoCo warning name: count} of every warning raised so far."""

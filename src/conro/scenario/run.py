@@ -151,19 +151,24 @@ def run_scenario(
 
     Raises ScenarioError before anything runs if the scenario is not valid.
     progress: called as progress(simulated time, until) while the run goes on.
-    physics: True (or a physics ModuleModel) runs on the MuJoCo backend whatever the file
-    says; video: a .mp4 or .gif path to render the run to (implies physics).
+    physics: True (or a physics ModuleModel) runs on the MuJoCo backend and False on the
+    simulator, whatever the file says; video: a .mp4 or .gif path to render the run to
+    (implies physics).
     setup: called as setup(world) before the run, to schedule more (world.schedule).
     stills: simulated times whose video frames are kept in result.stills (arrays).
     """
     loaded = source if isinstance(source, Loaded) else load_scenario(source)
-    if physics is True or (physics is None and video is not None):
+    if physics is False:  # the simulator, whatever the file says
+        if video is not None:
+            raise ValueError("a video needs physics")
+        physics = None
+    elif physics is True or (physics is None and video is not None):
         physics = loaded.physics
         if physics is None:
             from ..physics.model import ModuleModel
 
             physics = ModuleModel()
-    elif physics is None or physics is False:
+    elif physics is None:
         physics = loaded.physics
     world = _world(loaded, trace, physics)
     recorder = None
@@ -179,17 +184,18 @@ def run_scenario(
         setup(world)
     until = loaded.model.until
     try:
-        for k in range(1, STEPS + 1):
-            world.run(until * k / STEPS)
-            if progress is not None:
-                progress(world.engine.now, until)
+        try:
+            for k in range(1, STEPS + 1):
+                world.run(until * k / STEPS)
+                if progress is not None:
+                    progress(world.engine.now, until)
+        finally:
+            world.release()
+        epochs = log.finish(until)
     except BaseException:
         if recorder is not None:
             recorder.abandon()
         raise
-    finally:
-        world.release()
-    epochs = log.finish(until)
     if recorder is not None:
         recorder.write()
     result = Result(loaded, world, epochs, checks, log.drawings, physics)
