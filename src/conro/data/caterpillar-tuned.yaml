@@ -1,6 +1,6 @@
 # A caterpillar tuned in the physics backend (bench/physics.py): a slower, fuller wave,
 # each module 0.4 of a cycle behind the one before it.  With the hardware-like physics
-# parameters a 10-module snake makes about 84 cm/min with it, against about 32 cm/min
+# parameters a 10-module snake makes about 84 cm/min with it, against about 29 cm/min
 # with the default caterpillar.  Use it as a scenario's `rules:` file.
 behaviours:
   caterpillar:

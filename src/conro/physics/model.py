@@ -40,7 +40,7 @@ DEFAULTS = {
 
 # Like the CONRO hardware: servos loaded by their neighbours turn slower and give less
 # torque than a bare hobby servo, and the plastic shell slides more easily.  Under this
-# set a 10-module snake's default caterpillar makes about 32 cm/min (the hardware made
+# set a 10-module snake's default caterpillar makes about 29 cm/min (the hardware made
 # about 30); see docs/physics.md and bench/physics.py.
 HARDWARE = {"servo_speed": 55.0, "servo_torque": 0.08, "friction": 0.4}
 
