@@ -84,7 +84,8 @@ class PhysicsWorld(World):
         self.steps = 0  # control periods done
         self.on_step = []  # f(world) after every control period (video, probes)
         self._speed = math.radians(mm.servo_speed) * mm.control_period
-        self._building = True
+        self._building = True  # links of the starting robot: no hand, stiff welds
+        self._docking = False  # a module's own DOCK under way: no hand either
         self.motion_log = Motion(self)
         super().__init__(modules, links, params, seed, observer, boot_spread, rules)
         self._building = False
@@ -128,8 +129,6 @@ class PhysicsWorld(World):
             soft = not self._building or self._gap_in_layout(a, ca, b, cb) > 1e-3
             self._weld_on(male >> 2, male & 3, female >> 2, soft=soft)
         super()._attach(a, ca, b, cb)
-
-    _docking = False
 
     def _detach_port(self, pa):
         pb = self.peer[pa]
