@@ -463,8 +463,10 @@ def test_physics_time_is_mujocos_time_and_independent_of_how_the_run_is_split():
     assert (a.d.qpos == b.d.qpos).all()
 
 
-def test_unstable_physics_stops_the_run_with_a_clear_error():
+def test_unstable_physics_stops_the_run_with_a_clear_error(tmp_path, monkeypatch):
     from conro.physics.errors import PhysicsError
+
+    monkeypatch.chdir(tmp_path)  # MuJoCo logs the warning to MUJOCO_LOG.TXT here
 
     def kick(world, t):
         world.d.qvel[:] = np.nan

@@ -13,6 +13,7 @@ from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 from rich.table import Table
 
 from conro.cli.errors import UsageError
+from conro.physics import VIDEO_FORMATS
 from conro.physics.errors import PhysicsError, RenderError
 from conro.scenario import ScenarioError, load_scenario, run_scenario
 
@@ -41,7 +42,7 @@ def _check_outputs(args):
         raise UsageError(f"--plot {args.plot}: exists and is not a folder")
     if args.video is not None:
         video = Path(args.video)
-        if video.suffix.lower() not in (".mp4", ".gif"):
+        if video.suffix.lower() not in VIDEO_FORMATS:
             raise UsageError(f"--video {args.video}: a video is a .mp4 or .gif file")
         if not video.parent.exists():
             raise UsageError(f"--video {args.video}: folder {video.parent} does not exist")

@@ -9,6 +9,8 @@ joints, welds and docking made physical), `motion.py` records centre-of-mass pat
 import os
 import sys
 
+VIDEO_FORMATS = (".mp4", ".gif")  # what conro run --video writes
+
 # Offscreen rendering needs a GL backend chosen before mujoco is first imported.  On a
 # Linux machine without a display that is EGL (Mesa has it); elsewhere mujoco's own
 # choice stands, and a user's MUJOCO_GL is always kept.

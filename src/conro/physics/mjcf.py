@@ -15,6 +15,11 @@ from .geometry import front_offset, yaw_quat
 PARK = 50.0  # modules that are not (or no longer) in the robot wait out here
 
 
+def park_position(mm, k):
+    """Where physics slot k's module waits while it is not in the robot."""
+    return (PARK + 0.3 * k, PARK, mm.height / 2)
+
+
 def body(k):
     return f"mod{k}"
 
@@ -67,7 +72,7 @@ def build_xml(mm, poses, count):
     for k in range(count):
         pose = poses[k]
         if pose is None:
-            pos, yaw = (PARK + 0.3 * k, PARK, h / 2), 0.0
+            pos, yaw = park_position(mm, k), 0.0
         else:
             pos, yaw = pose
         out += [
@@ -110,4 +115,4 @@ def build_xml(mm, poses, count):
     return "\n".join(out)
 
 
-__all__ = ["PARK", "body", "build_xml", "front", "weld"]
+__all__ = ["PARK", "body", "build_xml", "front", "park_position", "weld"]

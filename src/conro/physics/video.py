@@ -12,9 +12,9 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
+from . import VIDEO_FORMATS as FORMATS
 from .errors import RenderError
 
-FORMATS = (".mp4", ".gif")
 PALETTE = [
     np.array(c)
     for c in ((0.2, 0.45, 0.9), (0.95, 0.55, 0.15), (0.3, 0.75, 0.35), (0.85, 0.3, 0.35))
@@ -51,7 +51,6 @@ class Recorder:
         self.fps = fps
         self.want = sorted(stills)
         self.stills = {}
-        self.count = 0
         self.tmp = self.path.with_name(".conro-" + self.path.name)
         self.out = None
         _prefer_headless()
@@ -101,7 +100,6 @@ class Recorder:
         if self.out is None:
             self.out = self._open()
         self.out.append_data(picture)
-        self.count += 1
 
     def _open(self):
         import imageio.v2 as imageio
@@ -125,7 +123,7 @@ class Recorder:
         for i in range(len(w.names)):
             if i in seen or not w.present[i]:
                 continue
-            members = w._piece(i)
+            members = w.piece(i)
             seen |= members
             base = PALETTE[piece % len(PALETTE)]
             piece += 1
@@ -150,17 +148,17 @@ class Recorder:
         try:
             if self.out is not None:
                 self.out.close()
+                self.out = None
                 self.tmp.replace(self.path)
         finally:
-            if self.tmp.exists():
-                self.tmp.unlink()
-            self.renderer.close()
+            self.abandon()
         return self.path
 
     def abandon(self):
-        """The run failed: leave no file behind."""
+        """Close everything and leave no temporary file (all that is left if the run failed)."""
         if self.out is not None:
             self.out.close()
+            self.out = None
         if self.tmp.exists():
             self.tmp.unlink()
         self.renderer.close()

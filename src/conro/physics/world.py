@@ -23,8 +23,8 @@ from ..core.joints import step_to_deg
 from ..core.ports import B
 from ..sim.world import World
 from .errors import PhysicsError
-from .geometry import connector_at, connector_frame, layout, mate_pose, yaw_quat
-from .mjcf import PARK, body, build_xml, front, weld
+from .geometry import connector_at, connector_frame, layout, mate_pose, rot_z, yaw_quat
+from .mjcf import body, build_xml, front, park_position, weld
 from .model import ModuleModel
 from .motion import Motion
 
@@ -85,7 +85,6 @@ class PhysicsWorld(World):
         self.on_step = []  # f(world) after every control period (video, probes)
         self._speed = math.radians(mm.servo_speed) * mm.control_period
         self._building = True  # links of the starting robot: no hand, stiff welds
-        self._docking = False  # a module's own DOCK under way: no hand either
         self.motion_log = Motion(self)
         super().__init__(modules, links, params, seed, observer, boot_spread, rules)
         self._building = False
@@ -116,13 +115,15 @@ class PhysicsWorld(World):
             self.m.actuator_gainprm[a, 0] = self.mm.servo_kp if on else 0.0
             self.m.actuator_biasprm[a, 1] = -self.mm.servo_kp if on else 0.0
 
-    def _attach(self, a, ca, b, cb):
+    def _attach(self, a, ca, b, cb, hand=True):
+        """Link and weld; a scenario's attach (hand=True, after the start) first brings
+        the two pieces together by hand."""
         pa, pb = self._port(a, ca), self._port(b, cb)
         if self.peer[pa] == pb:
             return
         if self.peer[pa] < 0 and self.peer[pb] < 0:
             male, female = (pa, pb) if ca != B else (pb, pa)
-            if not self._building and not self._docking:
+            if hand and not self._building:
                 self._hand(male >> 2, male & 3, female >> 2)
             # Built links are welded stiff where the layout put the connectors together;
             # one that closes a loop spans a gap, so it starts soft and pulls the loop shut.
@@ -165,19 +166,6 @@ class PhysicsWorld(World):
             m.eq_solref[w] = (self.stiff, 1.0)
         self.d.eq_active[w] = 1
 
-    def _piece(self, i):
-        """Module numbers of the component that module i is in (present links)."""
-        seen = {i}
-        stack = [i]
-        while stack:
-            j = stack.pop()
-            for c in range(4):
-                q = self.peer[j * 4 + c]
-                if q >= 0 and (q >> 2) not in seen:
-                    seen.add(q >> 2)
-                    stack.append(q >> 2)
-        return seen
-
     def _hand(self, i, c, j):
         """Bring the piece of female module j and the piece of male module i together:
         the smaller piece (j's on a tie) is lifted over so that the two connectors face
@@ -185,7 +173,7 @@ class PhysicsWorld(World):
         is met at its height; the weld does the rest)."""
         d, mm = self.d, self.mm
         mujoco.mj_kinematics(self.m, d)
-        pi, pj = self._piece(i), self._piece(j)
+        pi, pj = self.piece(i), self.piece(j)
         if i in pj:
             return  # one piece already: the weld closes a loop
         pos, yaw = mate_pose(mm, c)
@@ -202,11 +190,9 @@ class PhysicsWorld(World):
         else:  # move i's piece: i's front goes where j's back wants it
             moved, anchor = pi, fi
             want_yaw = _heading(d.xmat[bj]) - yaw
-            c_, s_ = math.cos(want_yaw), math.sin(want_yaw)
-            r = np.array([[c_, -s_, 0.0], [s_, c_, 0.0], [0.0, 0.0, 1.0]])
-            want = b_pos - r @ gap
+            want = b_pos - rot_z(want_yaw) @ gap
         turn = want_yaw - _heading(d.xmat[anchor])
-        rot = np.array([[math.cos(turn), -math.sin(turn)], [math.sin(turn), math.cos(turn)]])
+        rot = rot_z(turn)[:2, :2]
         pivot = d.xpos[anchor].copy()
         lift = max(0.0, want[2] - pivot[2])  # never into the floor
         q_turn = yaw_quat(turn)
@@ -253,12 +239,8 @@ class PhysicsWorld(World):
                     best, best_dist = (j, cj), dist
         return best
 
-    def _dock(self, i, t, c, dock):
-        self._docking = True  # a module's own dock: no hand, the weld does the pulling
-        try:
-            super()._dock(i, t, c, dock)
-        finally:
-            self._docking = False
+    def _dock_link(self, a, ca, b, cb):
+        self._attach(a, ca, b, cb, hand=False)  # a module's own dock: the weld pulls
 
     def _joint(self, i, t, joint, step):
         super()._joint(i, t, joint, step)
@@ -277,16 +259,18 @@ class PhysicsWorld(World):
         k = self.slot[i]
         live = [self.slot[j] for j in range(len(self.names)) if self.present[j] and j != i]
         pts = self.d.xpos[self.back_id[live]] if live else np.zeros((1, 3))
-        a, v = self.qadr[k], self.vadr[k]
         x, y = float(pts[:, 0].mean()), float(pts[:, 1].max()) + 3 * self.mm.module_length
-        self.d.qpos[a : a + 7] = (x, y, self.mm.height / 2, 1, 0, 0, 0)
-        self.d.qvel[v : v + 6] = 0.0
+        self._set_down(k, (x, y, self.mm.height / 2))
         mujoco.mj_kinematics(self.m, self.d)
 
     def _park(self, i):
         k = self.slot[i]
+        self._set_down(k, park_position(self.mm, k))
+
+    def _set_down(self, k, position):
+        """Put physics slot k's module at rest at `position`, upright, facing +x."""
         a, v = self.qadr[k], self.vadr[k]
-        self.d.qpos[a : a + 7] = (PARK + 0.3 * k, -PARK, self.mm.height / 2, 1, 0, 0, 0)
+        self.d.qpos[a : a + 7] = (*position, 1.0, 0.0, 0.0, 0.0)
         self.d.qvel[v : v + 6] = 0.0
 
     # -- the clock -----------------------------------------------------------------------

@@ -284,9 +284,9 @@ class World:
                     if self.before_change is not None:
                         self.before_change(self, t)
                     if c:
-                        self._attach(self.names[i], c, self.names[j], cj)
+                        self._dock_link(self.names[i], c, self.names[j], cj)
                     else:
-                        self._attach(self.names[j], cj, self.names[i], c)
+                        self._dock_link(self.names[j], cj, self.names[i], c)
                     ok = True
         else:
             ok = self.peer[port] >= 0
@@ -295,6 +295,26 @@ class World:
             self._detach_port(port)
         self.obs.note(t, i, "dock" if dock else "undock", (c, ok))
         self.engine.at(t + DOCK_TIME, EV_DOCK, i, c, ok)
+
+    def _dock_link(self, a, ca, b, cb):
+        """The link a module's own DOCK makes (a host with bodies makes it differently
+        from a scenario's attach)."""
+        self._attach(a, ca, b, cb)
+
+    def piece(self, i):
+        """Module numbers joined to module i by present links, dead ones included (a
+        failed module's latches still hold); epochs.components is the live view."""
+        seen = {i}
+        stack = [i]
+        peer = self.peer
+        while stack:
+            j = stack.pop()
+            for c in range(4):
+                q = peer[j * 4 + c]
+                if q >= 0 and (q >> 2) not in seen:
+                    seen.add(q >> 2)
+                    stack.append(q >> 2)
+        return seen
 
     def motion(self, comp, start, end, converged_at):
         """Result fields on how a component (module numbers) moved from start to end."""
