@@ -8,7 +8,7 @@ STAMP   := $(VENV)/.installed
 MPY_PKG := @micropython/micropython-webassembly-pyscript@1.27.0
 MPY     := .mpy/node_modules/@micropython/micropython-webassembly-pyscript/micropython.mjs
 
-.PHONY: demo test lint bench mutation storms clean
+.PHONY: demo test lint bench mutation mutation-sample storms clean
 
 $(STAMP): pyproject.toml
 	@echo "installing conro with MuJoCo, matplotlib, Ray and the test tools into $(VENV) (a minute or two)"
@@ -41,6 +41,11 @@ mutation: $(STAMP)
 	rm -rf mutants
 	$(BIN)/mutmut run
 	$(BIN)/python bench/mutation_score.py
+
+# The same on a seeded random sample of 1,000 mutants (about 40 minutes on two cores).
+mutation-sample: $(STAMP)
+	rm -rf mutants
+	$(BIN)/python bench/mutation_sample.py --size 1000 --seed 2026
 
 # The fault campaign of docs/reliability.md (10,000 storms on every core).
 storms: $(STAMP)

@@ -47,6 +47,16 @@ def equivalents():
     return out
 
 
+def wilson(k, n, z=1.96):
+    """The 95 % Wilson interval of a proportion k / n."""
+    if n == 0:
+        return 0.0, 1.0
+    p = k / n
+    mid = (p + z * z / (2 * n)) / (1 + z * z / n)
+    half = z * ((p * (1 - p) / n + z * z / (4 * n * n)) ** 0.5) / (1 + z * z / n)
+    return mid - half, mid + half
+
+
 def module_of(name):
     return name.split(".")[2]
 
@@ -59,7 +69,9 @@ def main():
     if not found:
         raise SystemExit("no mutmut results here: run `make mutation` first")
     equiv = equivalents()
-    stale = sorted(set(equiv) - set(found))
+    unchecked = sum(1 for o in found.values() if o == "not checked")
+    found = {name: o for name, o in found.items() if o != "not checked"}
+    stale = sorted(set(equiv) - set(found)) if not unchecked else []
     by_file = defaultdict(Counter)
     for name, outcome in found.items():
         kind = "equivalent" if name in equiv and outcome not in KILLED else outcome
@@ -86,6 +98,12 @@ def main():
         f"{100 * killed / (n - total['equivalent']):.1f} % of the {n - total['equivalent']} "
         f"that are not equivalent ({total['equivalent']} equivalent)"
     )
+    if unchecked:  # a sample (bench/mutation_sample.py): the score is an estimate
+        low, high = wilson(killed, n - total["equivalent"])
+        print(
+            f"a sample: {n} of {n + unchecked} mutants tried; the score of all of them lies "
+            f"in {100 * low:.1f}–{100 * high:.1f} % (95 %, Wilson)"
+        )
     left = [x for x, o in sorted(found.items()) if o not in KILLED and x not in equiv]
     if left:
         print(f"\n{len(left)} survivors not explained in {EQUIVALENT.name}:")
