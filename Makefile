@@ -29,6 +29,7 @@ test: $(STAMP) $(MPY)
 lint: $(STAMP)
 	$(BIN)/ruff check src tests bench docs
 	$(BIN)/ruff format --check src tests bench docs
+	$(BIN)/mypy  # the package, as [tool.mypy] in pyproject.toml sets it
 
 bench: $(STAMP)
 	$(BIN)/python bench/probing.py

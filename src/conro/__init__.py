@@ -5,6 +5,8 @@ controller alone: it must stay importable without the model, simulator or CLI (a
 their dependencies), e.g. on a module's microcontroller.
 """
 
+from typing import Any
+
 __version__ = "0.1.0"  # the one source of the version (pyproject.toml reads it)
 
 _LAZY = {
@@ -19,7 +21,7 @@ _LAZY = {
 __all__ = ["__version__", *_LAZY]
 
 
-def __getattr__(name):
+def __getattr__(name: str) -> Any:
     module = _LAZY.get(name)
     if module is None:
         raise AttributeError(f"module 'conro' has no attribute {name!r}")
@@ -30,5 +32,5 @@ def __getattr__(name):
     return value
 
 
-def __dir__():
+def __dir__() -> list[str]:
     return sorted(set(globals()) | set(_LAZY))

@@ -7,13 +7,16 @@ the same angle (CONRO's connectors latch in one orientation).
 """
 
 import math
+from collections.abc import Hashable, Iterable
+from typing import TypeVar
 
 import numpy as np
 
 from ..core.ports import B
+from .frames import ConnectorPose, Dimensions
 
 
-def meets(mm, here, there):
+def meets(mm: Dimensions, here: ConnectorPose, there: ConnectorPose) -> tuple[bool, float]:
     """(ok, distance) for two connector poses (point, outward normal, up)."""
     dist = float(np.linalg.norm(there[0] - here[0]))
     cos_limit = math.cos(math.radians(mm.capture_angle))
@@ -25,11 +28,17 @@ def meets(mm, here, there):
     return ok, dist
 
 
-def dock_partner(mm, c, here, candidates):
+K = TypeVar("K", bound=Hashable)
+
+
+def dock_partner(
+    mm: Dimensions, c: int, here: ConnectorPose, candidates: Iterable[tuple[K, int, ConnectorPose]]
+) -> K | None:
     """The key of the candidate that a DOCK on connector c (at pose `here`) captures, or
     None.  `candidates` yields (key, connector, pose) of free connectors; those of the
     same kind as c are skipped.  On a tie in distance the later candidate wins."""
-    best, best_dist = None, mm.capture_distance
+    best: K | None = None
+    best_dist = mm.capture_distance
     for key, cj, pose in candidates:
         if (cj == B) == (c == B):
             continue

@@ -7,20 +7,29 @@ with the separating-axis test for oriented boxes, all pairs at once.
 """
 
 import itertools
+from collections.abc import Iterable
 
 import numpy as np
+import numpy.typing as npt
+
+from .fk import Poses
+from .frames import Dimensions, Vec
+
+Boxes = tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.intp]]
 
 _EPS = 1e-9
 
 
-def half_extents(mm):
+def half_extents(mm: Dimensions) -> Vec:
     return np.array([mm.half_length / 2 - mm.clearance, mm.width / 2 - mm.clearance, mm.height / 2])
 
 
-def boxes(mm, poses, modules):
+def boxes(mm: Dimensions, poses: Poses, modules: Iterable[str]) -> Boxes:
     """(centres n x 3, rotations n x 3 x 3, owner index n) of the halves of `modules`."""
     ahead = np.array([mm.joint_gap / 2 + mm.half_length / 2, 0.0, 0.0])
-    centres, rots, owner = [], [], []
+    centres: list[Vec] = []
+    rots: list[npt.NDArray[np.float64]] = []
+    owner: list[int] = []
     for k, m in enumerate(modules):
         back, front = poses.back[m], poses.front[m]
         centres += [back[:3, 3], front[:3, 3] + front[:3, :3] @ ahead]
@@ -29,7 +38,13 @@ def boxes(mm, poses, modules):
     return np.array(centres), np.array(rots), np.array(owner)
 
 
-def _overlap(ca, ra, cb, rb, e):
+def _overlap(
+    ca: npt.NDArray[np.float64],
+    ra: npt.NDArray[np.float64],
+    cb: npt.NDArray[np.float64],
+    rb: npt.NDArray[np.float64],
+    e: Vec,
+) -> npt.NDArray[np.bool_]:
     """Boolean array: do box pairs (arrays over pairs) overlap?  Same extents e."""
     t = np.einsum("pji,pj->pi", ra, cb - ca)  # centre offset in a's frame
     rm = np.einsum("pki,pkj->pij", ra, rb)  # b's axes in a's frame
@@ -51,7 +66,9 @@ def _overlap(ca, ra, cb, rb, e):
     return ~sep
 
 
-def collisions(mm, poses, modules, margin=0.0):
+def collisions(
+    mm: Dimensions, poses: Poses, modules: Iterable[str], margin: float = 0.0
+) -> list[tuple[str, str]]:
     """Sorted pairs (module, module) of `modules` whose halves overlap, each box grown by
     `margin` metres on every side (negative: let them sink in that far)."""
     modules = list(modules)
@@ -70,19 +87,21 @@ def collisions(mm, poses, modules, margin=0.0):
     return sorted(pairs, key=lambda p: (str(p[0]), str(p[1])))
 
 
-def collide_between(mm, poses, these, those, margin=0.0):
+def collide_between(
+    mm: Dimensions, poses: Poses, these: Iterable[str], those: Iterable[str], margin: float = 0.0
+) -> bool:
     """Does any half of `these` overlap any half of `those` (two disjoint sets)?"""
     these, those = list(these), list(those)
     if not these or not those:
         return False
     ca, ra, _ = boxes(mm, poses, these)
     cb, rb, _ = boxes(mm, poses, those)
-    i, j = np.meshgrid(np.arange(len(ca)), np.arange(len(cb)), indexing="ij")
-    i, j = i.ravel(), j.ravel()
+    grid_i, grid_j = np.meshgrid(np.arange(len(ca)), np.arange(len(cb)), indexing="ij")
+    i, j = grid_i.ravel(), grid_j.ravel()
     return bool(_overlap(ca[i], ra[i], cb[j], rb[j], half_extents(mm) + margin).any())
 
 
-def lowest_point(mm, poses, modules):
+def lowest_point(mm: Dimensions, poses: Poses, modules: Iterable[str]) -> float:
     """Height (m) of the lowest box corner of `modules`: below 0 is into the floor."""
     c, r, _ = boxes(mm, poses, list(modules))
     e = half_extents(mm)

@@ -11,19 +11,33 @@ Links are (male module, male connector, female module), the connector a number
 
 import math
 from collections import deque
+from collections.abc import Iterable, Mapping, Sequence
 
 import numpy as np
 
 from ..core.ports import B, index
-from .frames import connector_frame, invert, joint_transform, mate_transform
+from .frames import (
+    ConnectorPose,
+    Dimensions,
+    Transform,
+    Vec,
+    connector_frame,
+    invert,
+    joint_transform,
+    mate_transform,
+)
+
+Link = tuple[str, int, str]  # (male module, male connector, female module)
+AnyLink = tuple[str, int | str, str]  # the same, the connector a number or a letter
+Angles = Mapping[str, Sequence[float]]  # {module: (pitch, yaw)} in radians
 
 
-def norm_link(link):
+def norm_link(link: AnyLink) -> Link:
     a, c, b = link[0], link[1], link[2]
     return (a, c if isinstance(c, int) else index(c), b)
 
 
-def rotation_error(r):
+def rotation_error(r: Vec) -> Vec:
     """Rotation vector (axis times angle, radians) of the rotation matrix r."""
     cos = max(-1.0, min(1.0, (np.trace(r) - 1.0) / 2.0))
     angle = math.acos(cos)
@@ -44,20 +58,20 @@ class Poses:
     transforms of the two halves) and `closures`, one (link, metres, radians) per link
     that the spanning trees left out."""
 
-    def __init__(self, mm):
+    def __init__(self, mm: Dimensions) -> None:
         self.mm = mm
-        self.back = {}
-        self.front = {}
-        self.loops = []  # links left out of the spanning trees
+        self.back: dict[str, Transform] = {}
+        self.front: dict[str, Transform] = {}
+        self.loops: list[Link] = []  # links left out of the spanning trees
 
-    def connector(self, m, c):
+    def connector(self, m: str, c: int) -> ConnectorPose:
         """(point, outward normal, up) of connector c of module m, in the world."""
         t = self.back[m] if c == B else self.front[m]
         point, normal = connector_frame(self.mm, c)
         rot = t[:3, :3]
         return t[:3, 3] + rot @ point, rot @ normal, rot[:, 2].copy()
 
-    def closure(self, link):
+    def closure(self, link: Link) -> tuple[float, float, Vec]:
         """(position error m, angle error rad, 6-vector) of a loop link: the partner's back
         frame as the link would put it, against where its own tree put it."""
         a, c, b = link
@@ -68,26 +82,32 @@ class Poses:
         return float(np.linalg.norm(dp)), float(np.linalg.norm(dr)), np.concatenate([dp, dr])
 
     @property
-    def closures(self):
+    def closures(self) -> list[tuple[Link, float, float]]:
         return [(link, *self.closure(link)[:2]) for link in self.loops]
 
 
-def forward(mm, links, angles, roots, poses=None):
+def forward(
+    mm: Dimensions,
+    links: Iterable[AnyLink],
+    angles: Angles,
+    roots: Mapping[str, Transform],
+    poses: Poses | None = None,
+) -> Poses:
     """Lay out the pieces of `links` that hold the modules of `roots` ({module: 4x4 back
     frame}), with `angles` {module: (pitch, yaw)} in radians (missing: straight).  A
     module in no link is laid out alone if it is a root.  Returns a Poses."""
     out = poses if poses is not None else Poses(mm)
-    adj = {}
+    adj: dict[str, list[Link]] = {}
     for link in links:
         a, c, b = norm_link(link)
         adj.setdefault(a, []).append((a, c, b))
         adj.setdefault(b, []).append((a, c, b))
-    used = set()
-    joint = {}
+    used: set[Link] = set()
+    joint: dict[str, Transform] = {}
     mates = {c: mate_transform(mm, c) for c in (1, 2, 3)}
     unmates = {c: invert(t) for c, t in mates.items()}
 
-    def jt(m):
+    def jt(m: str) -> Transform:
         if m not in joint:
             p, y = angles.get(m, (0.0, 0.0))
             joint[m] = joint_transform(mm, p, y)
@@ -119,4 +139,4 @@ def forward(mm, links, angles, roots, poses=None):
     return out
 
 
-__all__ = ["Poses", "forward", "norm_link", "rotation_error"]
+__all__ = ["Angles", "AnyLink", "Link", "Poses", "forward", "norm_link", "rotation_error"]

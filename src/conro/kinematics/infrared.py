@@ -23,12 +23,15 @@ Deterministic: every random draw comes from the `random.Random` the host passes 
 """
 
 import math
+import random
+from collections.abc import Iterable
 from dataclasses import dataclass
 from typing import NamedTuple
 
 import numpy as np
 
 from ..core.ports import B
+from .frames import ConnectorPose, Vec
 
 
 @dataclass(frozen=True)
@@ -50,11 +53,11 @@ class Reading(NamedTuple):
     vertical: int  # bearing steps, positive: the emitter is above the receiver's axis
 
 
-def _angle(u, v):
+def _angle(u: Vec, v: Vec) -> float:
     return math.acos(max(-1.0, min(1.0, float(u @ v))))
 
 
-def signal(ir, here, there):
+def signal(ir: Infrared, here: ConnectorPose, there: ConnectorPose) -> tuple[float, float, float]:
     """(strength 0..1, horizontal degrees, vertical degrees) of emitter `there` seen by
     receiver `here` (connector poses: point, outward normal, up), without noise."""
     point, normal, up = here
@@ -74,7 +77,13 @@ def signal(ir, here, there):
     return strength, math.degrees(math.atan2(y, x)), math.degrees(math.atan2(z, x))
 
 
-def sense(ir, c, here, emitters, rng):
+def sense(
+    ir: Infrared,
+    c: int,
+    here: ConnectorPose,
+    emitters: Iterable[tuple[int, ConnectorPose]],
+    rng: random.Random,
+) -> Reading | None:
     """The Reading of a DOCK-bound connector c at pose `here`, or None (nothing sensed).
     `emitters` yields (connector, pose) of the free connectors around; those of the same
     kind as c are not its partners and are ignored."""
@@ -94,7 +103,7 @@ def sense(ir, c, here, emitters, rng):
         return None
     lim = ir.bearing_steps
 
-    def steps(deg):
+    def steps(deg: float) -> int:
         return max(-lim, min(lim, round(deg / ir.bearing_step)))
 
     return Reading(

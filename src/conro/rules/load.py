@@ -6,8 +6,10 @@ the reason, as one RulesError (a ValueError).
 """
 
 import functools
+import os
 from importlib import resources
 from pathlib import Path
+from typing import Any
 
 import yaml
 from pydantic import ValidationError
@@ -27,7 +29,7 @@ class RulesError(ValueError):
     pass
 
 
-def _parse(text, where):
+def _parse(text: str, where: str) -> RuleFile:
     try:
         data = yaml.safe_load(text)
     except yaml.YAMLError as e:
@@ -46,7 +48,7 @@ def _parse(text, where):
         raise RulesError(f"{where}: {path}: {err['msg']}") from None
 
 
-def _read(path):
+def _read(path: str | os.PathLike[str]) -> str:
     try:
         return Path(path).read_text(encoding="utf-8")
     except OSError as e:
@@ -55,14 +57,15 @@ def _read(path):
         raise RulesError(f"{path}: not UTF-8 text (byte {e.start}: {e.reason})") from None
 
 
-def _compile(files):
+def _compile(files: list[tuple[str, RuleFile]]) -> RuleTable:
     """files: (where, RuleFile) with the user's first.  Returns a RuleTable."""
     gaits = list(GAIT_NAMES)
     for _, f in reversed(files):
         for g in f.gaits:
             if g not in gaits:
                 gaits.append(g)
-    behaviours, names = [], {}
+    behaviours: list[tuple[str, float, tuple[int, ...], tuple[int, ...]]] = []
+    names: dict[str, int] = {}
     for _, f in reversed(files):  # a user behaviour replaces a default of that name
         for name, b in f.behaviours.items():
             entry = (
@@ -77,14 +80,15 @@ def _compile(files):
                 names[name] = len(behaviours)
                 behaviours.append(entry)
 
-    def code(table, value, what, where):
+    def code(table: list[str] | tuple[str, ...], value: str, what: str, where: str) -> int:
         if value == "any":
             return ANY
         if value not in table:
             raise RulesError(f"{where}: unknown {what} {value!r}")
         return table.index(value)
 
-    rules, shapes = [], []
+    rules: list[tuple[Any, ...]] = []
+    shapes: list[tuple[int, ...]] = []
     for where, f in files:
         for i, r in enumerate(f.rules):
             at = f"{where}: rules[{i}]"
@@ -117,22 +121,25 @@ def _compile(files):
 
 
 @functools.lru_cache(maxsize=1)
-def _default_file():
+def _default_file() -> RuleFile:
     text = resources.files("conro.data").joinpath(_DEFAULT).read_text(encoding="utf-8")
     return _parse(text, f"conro/data/{_DEFAULT}")
 
 
 @functools.lru_cache(maxsize=1)
-def default_rules():
+def default_rules() -> RuleTable:
     """The default decision rules, compiled (one shared, immutable table)."""
     return _compile([("conro/data/" + _DEFAULT, _default_file())])
 
 
-def load_rules(path=None, text=None):
+def load_rules(path: str | os.PathLike[str] | None = None, text: str | None = None) -> RuleTable:
     """The defaults extended by a user rule file (a path, or its text)."""
     files = [("conro/data/" + _DEFAULT, _default_file())]
     if path is not None or text is not None:
         where = str(path) if path is not None else "<rules>"
-        user = _parse(text if text is not None else _read(path), where)
+        if text is None:
+            assert path is not None  # one of the two is given
+            text = _read(path)
+        user = _parse(text, where)
         files.insert(0, (where, user))
     return _compile(files)

@@ -31,7 +31,7 @@ class Behaviour(Strict):
 
     @field_validator("pitch", "yaw")
     @classmethod
-    def _in_range(cls, v):
+    def _in_range(cls, v: list[float]) -> list[float]:
         for x in v:
             if not -LIMIT <= x <= LIMIT:
                 raise ValueError(f"joint target {x} outside ±{LIMIT:g} degrees")

@@ -1,7 +1,7 @@
 """One-line messages for YAML syntax errors (rule files and scenario files)."""
 
 
-def yaml_problem(e):
+def yaml_problem(e: Exception) -> str:
     """A YAML error in one line: where it is and what is wrong."""
     mark = getattr(e, "problem_mark", None)
     what = getattr(e, "problem", None) or str(e).splitlines()[0]
