@@ -10,17 +10,19 @@ lengths: neither the end pose nor that last stretch may pass through the partner
 """
 
 import math
+from collections.abc import Collection, Iterable
 
 import numpy as np
 
 from ..kinematics.collide import collide_between, collisions
-from ..kinematics.fk import Poses, forward
-from ..kinematics.frames import invert, joint_transform, mate_transform, transform
+from ..kinematics.fk import Link, Poses, forward
+from ..kinematics.frames import Transform, Vec, invert, joint_transform, mate_transform, transform
+from ..physics.model import ModuleModel
 
 SWEEP_STEP = 0.01  # metres between the checked poses of the last stretch
 
 
-def is_chain(links, piece):
+def is_chain(links: Iterable[Link], piece: Collection[str]) -> bool:
     degree = dict.fromkeys(piece, 0)
     for a, _, b in links:
         if a in degree:
@@ -29,7 +31,14 @@ def is_chain(links, piece):
     return max(degree.values()) <= 2 and sum(degree.values()) // 2 == len(piece) - 1
 
 
-def placed(mm, links, mover, actor, c, partner_pose):
+def placed(
+    mm: ModuleModel,
+    links: Iterable[Link],
+    mover: Collection[str],
+    actor: str,
+    c: int,
+    partner_pose: Transform,
+) -> Poses:
     """Poses of the straightened mover with its connector c on the partner's connector.
     partner_pose: the world frame of the partner half that carries the other end (the
     partner's back frame if c is male, its front frame if c is the back connector)."""
@@ -42,7 +51,15 @@ def placed(mm, links, mover, actor, c, partner_pose):
     return forward(mm, chain_links, {}, {actor: back})
 
 
-def feasible(mm, links, mover, actor, c, partner, poses):
+def feasible(
+    mm: ModuleModel,
+    links: Collection[Link],
+    mover: Collection[str],
+    actor: str,
+    c: int,
+    partner: tuple[str, int],
+    poses: Poses,
+) -> tuple[Poses, None] | tuple[None, str]:
     """The mover's end poses (a Poses over `mover`) if it can approach, else a reason."""
     if not is_chain(links, mover):
         return None, "the moving piece is not a chain, so it cannot crawl"
@@ -73,7 +90,9 @@ def feasible(mm, links, mover, actor, c, partner, poses):
     return None, "no straight crawl reaches the partner without passing through its piece"
 
 
-def _clear(mm, end, merged, mover, others, d):
+def _clear(
+    mm: ModuleModel, end: Poses, merged: Poses, mover: Collection[str], others: list[str], d: Vec
+) -> bool:
     """Is the stretch behind the end pose (against direction d) free of the partner?"""
     steps = math.ceil(2 * mm.module_length / SWEEP_STEP)
     for k in range(1, steps + 1):

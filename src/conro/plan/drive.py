@@ -7,20 +7,28 @@ that a snake drags itself over the floor into a ring and docks its own tail.
 """
 
 import math
+from collections.abc import Mapping, Sequence
 
+from ..core.params import LinkParams
 from ..core.ports import index
+from ..core.rules import RuleTable
+from ..model.configuration import Configuration
+from ..physics.model import ModuleModel
 from ..physics.world import PhysicsWorld
 from ..sim.build import link_ports
 from .search import plan
+from .steps import Dock, Motion
 
 
-def drive(world, goal, start, over):
+def drive(
+    world: PhysicsWorld, goal: Mapping[str, Sequence[float]], start: float, over: float
+) -> None:
     """From `start` on, ramp the servo targets of `goal` {module: (pitch, yaw) radians}
     linearly over `over` seconds, and ignore the controllers' own joint commands."""
-    world._joint = lambda i, t, joint, step: None
-    begin = {}
+    world._joint = lambda i, t, joint, step: None  # type: ignore[method-assign]
+    begin: dict[tuple[int, int], float] = {}
 
-    def ramp(w):
+    def ramp(w: PhysicsWorld) -> None:
         if w.t_phys < start:
             return
         f = min(1.0, (w.t_phys - start) / over)
@@ -33,11 +41,21 @@ def drive(world, goal, start, over):
     world.on_step.append(ramp)
 
 
-def planned_loop(robot, goal, origin, mm, params, rules, settle=2.0, start=1.0):
+def planned_loop(
+    robot: Configuration,
+    goal: Configuration,
+    origin: str,
+    mm: ModuleModel,
+    params: LinkParams,
+    rules: RuleTable,
+    settle: float = 2.0,
+    start: float = 1.0,
+) -> tuple[PhysicsWorld, float, bool]:
     """Carry out a plan of one joint motion and one dock (a loop closure) in physics.
 
     Returns (world, gap before the dock in metres, docked)."""
     (motion, dock), _ = plan(robot, goal, origin, mm)
+    assert isinstance(motion, Motion) and isinstance(dock, Dock)  # as the plan goes
     world = PhysicsWorld(
         robot.modules, [link_ports(x) for x in robot.iter_links()], params, rules=rules, model=mm
     )

@@ -1,12 +1,15 @@
 """A plan as YAML that a person reads and edits: a scenario's `task:` mapping, one step a
 line in flow style (a `together` step one line per module), each with a comment in words."""
 
+from collections.abc import Iterable
+from typing import Any
+
 import yaml
 
-from .steps import Motion, describe, step_dict
+from .steps import Motion, Step, describe, step_dict
 
 
-def _tidy(value):
+def _tidy(value: Any) -> Any:
     """Whole degrees and seconds written without a decimal point."""
     if isinstance(value, float) and value.is_integer():
         return int(value)
@@ -17,12 +20,12 @@ def _tidy(value):
     return value
 
 
-def _flow(value):
+def _flow(value: Any) -> str:
     text = yaml.safe_dump(_tidy(value), default_flow_style=True, sort_keys=False, width=10**6)
     return text.strip()
 
 
-def _step_lines(step):
+def _step_lines(step: Step) -> list[tuple[str, str]]:
     """[(text, comment)] of one step, indented under the plan's `- `."""
     d = step_dict(step)
     if isinstance(step, Motion) and "together" in d:
@@ -34,7 +37,9 @@ def _step_lines(step):
     return [(f"- {_flow(d)}", describe(step))]
 
 
-def plan_yaml(steps, origin, then="move", header=()):
+def plan_yaml(
+    steps: Iterable[Step], origin: str, then: str = "move", header: Iterable[str] = ()
+) -> str:
     """The text of `task: {module, name: reconfigure, plan: [...], then}`; `header`: lines
     of comment on top."""
     rows = [row for s in steps for row in _step_lines(s)]

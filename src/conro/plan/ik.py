@@ -8,12 +8,17 @@ Joint limits are a box.
 """
 
 import math
+from collections.abc import Iterable, Mapping, Sequence
 
 import numpy as np
+import numpy.typing as npt
 
-from ..kinematics.fk import forward
-from ..kinematics.frames import mate_transform
+from ..kinematics.fk import Link, Poses, forward
+from ..kinematics.frames import Dimensions, Transform, mate_transform
 from .tree import Tree
+
+Joint = tuple[str, int]  # (module, 0 pitch | 1 yaw)
+Array = npt.NDArray[np.float64]
 
 ROT_WEIGHT = 0.05  # metres per radian: an orientation error counts like this lever
 STRAIGHTEN = 0.1  # per iteration, of the null-space pull towards straight
@@ -23,8 +28,8 @@ PITCH_AXIS = np.array([0.0, -1.0, 0.0])
 Z = np.array([0.0, 0.0, 1.0])
 
 
-def residual(mm, poses, loops):
-    out = []
+def residual(mm: Dimensions, poses: Poses, loops: Iterable[Link]) -> Array:
+    out: list[Array] = []
     for a, c, b in loops:
         want = poses.front[a] @ mate_transform(mm, c)
         have = poses.back[b]
@@ -35,7 +40,7 @@ def residual(mm, poses, loops):
     return np.concatenate(out) if out else np.zeros(0)
 
 
-def _cross(a, b):
+def _cross(a: Array, b: Array) -> Array:
     """Row-wise cross product (numpy's cross is slow on small arrays)."""
     return np.stack(
         [
@@ -47,7 +52,7 @@ def _cross(a, b):
     )
 
 
-def jacobian(mm, poses, tree, joints):
+def jacobian(mm: Dimensions, poses: Poses, tree: Tree, joints: Sequence[Joint]) -> Array:
     """d residual / d angle for `joints` [(module, 0 pitch | 1 yaw)]."""
     axes = np.array(
         [poses.back[m][:3, :3] @ PITCH_AXIS if j == 0 else poses.front[m][:3, 2] for m, j in joints]
@@ -68,7 +73,16 @@ def jacobian(mm, poses, tree, joints):
     return np.vstack(rows)
 
 
-def close_loops(mm, links, angles, anchor, anchor_pose, movable, iterations=200, damping=0.1):
+def close_loops(
+    mm: Dimensions,
+    links: Iterable[Link],
+    angles: Mapping[str, Sequence[float]],
+    anchor: str,
+    anchor_pose: Transform,
+    movable: Iterable[Joint],
+    iterations: int = 200,
+    damping: float = 0.1,
+) -> tuple[dict[str, tuple[float, ...]], Poses, float]:
     """Angles that close every loop of the piece of `anchor`, moving only `movable`
     [(module, 0 pitch | 1 yaw)] from `angles` {module: (pitch, yaw)}: returns (angles,
     poses, largest residual).  Besides closing, each step pulls the joints towards
@@ -79,7 +93,7 @@ def close_loops(mm, links, angles, anchor, anchor_pose, movable, iterations=200,
     lim = math.radians(mm.joint_range)
     q = {m: list(angles.get(m, (0.0, 0.0))) for m in tree.order}
     joints = [(m, j) for m, j in movable if m in tree.modules]
-    history = []
+    history: list[float] = []
     for it in range(iterations):
         poses = forward(mm, links, q, {anchor: anchor_pose})
         r = residual(mm, poses, tree.loops)

@@ -15,6 +15,8 @@ import heapq
 import itertools
 import math
 from collections import deque
+from collections.abc import Iterable, Iterator, Mapping, Sequence
+from typing import cast
 
 import numpy as np
 
@@ -22,11 +24,17 @@ from ..core.joints import deg_to_step, step_to_deg
 from ..core.ports import NAMES, B
 from ..kinematics.capture import meets
 from ..kinematics.collide import collisions, lowest_point
-from ..kinematics.fk import Poses, forward
+from ..kinematics.fk import Link, Poses, forward
 from ..kinematics.frames import flat_pose
+from ..model.configuration import Configuration
+from ..physics.model import ModuleModel
 from .approach import feasible
-from .ik import close_loops
-from .steps import Approach, Dock, Motion, Pose, Target, Undock
+from .ik import Joint, close_loops
+from .steps import Approach, Dock, Motion, Path, Pose, Step, Target, Undock
+
+Links = frozenset[Link]
+Angles = dict[str, tuple[float, ...]]  # {module: (pitch, yaw)} in radians
+End = tuple[str, str]  # (module, connector letter)
 
 COST = {"undock": 1.0, "dock": 2.0, "approach": 8.0}
 PLAN_SPEED = 20.0  # degrees per second of the planned joint motions (gentle: they drag)
@@ -40,21 +48,22 @@ class PlanError(ValueError):
     """No plan: the message says why."""
 
 
-def _links(cfg):
+def _links(cfg: Configuration) -> Links:
     return frozenset((x[0], x.male_index, x[2]) for x in cfg.iter_links())
 
 
-def text(link):
+def text(link: Link) -> str:
     a, c, b = link
     return f"{a}.{NAMES[c]}-{b}.b"
 
 
-def pieces(modules, links):
-    adj = {m: [] for m in modules}
+def pieces(modules: Iterable[str], links: Iterable[Link]) -> list[set[str]]:
+    adj: dict[str, list[str]] = {m: [] for m in modules}
     for a, _, b in links:
         adj[a].append(b)
         adj[b].append(a)
-    seen, out = set(), []
+    seen: set[str] = set()
+    out: list[set[str]] = []
     for m in modules:
         if m in seen:
             continue
@@ -69,24 +78,24 @@ def pieces(modules, links):
     return out
 
 
-def piece_of(modules, links, m):
+def piece_of(modules: Iterable[str], links: Iterable[Link], m: str) -> set[str]:
     return next(p for p in pieces(modules, links) if m in p)
 
 
-def route(links, origin, target):
+def route(links: Iterable[Link], origin: str, target: str) -> Path | None:
     """Connector letters from `origin` to `target` over `links`, or None."""
-    hops = {}
+    hops: dict[str, list[tuple[str, str]]] = {}
     for a, c, b in links:
         hops.setdefault(a, []).append((NAMES[c], b))
         hops.setdefault(b, []).append(("b", a))
-    prev = {origin: None}
+    prev: dict[str, tuple[str, str] | None] = {origin: None}
     queue = deque([origin])
     while queue:
         here = queue.popleft()
         if here == target:
             out = []
-            while prev[here] is not None:
-                here, letter = prev[here]
+            while (back := prev[here]) is not None:
+                here, letter = back
                 out.append(letter)
             return tuple(reversed(out))
         for letter, there in sorted(hops.get(here, ())):
@@ -96,24 +105,27 @@ def route(links, origin, target):
     return None
 
 
-def free(links, m, c):
+def free(links: Iterable[Link], m: str, c: int) -> bool:
     return not any((a == m and cc == c) or (c == B and b == m) for a, cc, b in links)
 
 
 class State:
     __slots__ = ("links", "angles", "poses")
 
-    def __init__(self, links, angles, poses):
+    def __init__(self, links: Links, angles: Angles, poses: Poses) -> None:
         self.links = links
         self.angles = angles
         self.poses = poses
 
 
-def start_state(mm, robot, origin):
+Outcome = tuple[State, list[Step]] | tuple[None, str]  # (new state, steps) or (None, reason)
+
+
+def start_state(mm: ModuleModel, robot: Configuration, origin: str) -> State:
     """The robot laid flat, each piece beside the last; loops closed if the joints can."""
     links = _links(robot)
     poses = Poses(mm)
-    angles = {}
+    angles: Angles = {}
     y = 0.0
     for piece in pieces(robot.modules, links):
         own = [x for x in links if x[0] in piece]
@@ -131,22 +143,25 @@ def start_state(mm, robot, origin):
     return State(links, angles, poses)
 
 
-def _joints(piece, kinds):
+def _joints(piece: Iterable[str], kinds: int) -> list[Joint]:
     return [(m, j) for m in sorted(piece) for j in ((1,) if kinds == 1 else (0, 1))]
 
 
 class Planner:
-    def __init__(self, mm, robot, goal, origin):
+    def __init__(
+        self, mm: ModuleModel, robot: Configuration, goal: Configuration, origin: str
+    ) -> None:
         self.mm = mm
         self.modules = robot.modules
         self.origin = origin
         self.start_links = _links(robot)
         self.goal = _links(goal)
-        self.tried = {}  # (links, link) -> (state or None, steps or reason)
-        self.reasons = {}
+        # (links, kind, link) -> (state or None, steps or reason)
+        self.tried: dict[tuple[Links, str, Link], Outcome] = {}
+        self.reasons: dict[Link, str] = {}
 
     # -- moves -------------------------------------------------------------------------
-    def moves(self, s):
+    def moves(self, s: State) -> Iterator[tuple[str, Link]]:
         home = piece_of(self.modules, s.links, self.origin)
         for link in sorted(s.links - self.goal):
             if link[0] in home:
@@ -160,23 +175,23 @@ class Planner:
             elif a in home or b in home:
                 yield "approach", link
 
-    def apply(self, s, kind, link):
+    def apply(self, s: State, kind: str, link: Link) -> Outcome:
         """(new state, steps) or (None, reason)."""
         key = (s.links, kind, link)
         if key not in self.tried:
             self.tried[key] = getattr(self, "_" + kind)(s, link)
         return self.tried[key]
 
-    def _actor(self, s, link):
+    def _actor(self, s: State, link: Link) -> tuple[End, Path, End]:
         """The end of `link` nearer the origin (the male end on a tie): (module, letter)."""
         a, c, b = link
         ends = [(a, NAMES[c]), (b, "b")]
         reach = [route(s.links, self.origin, m) for m, _ in ends]
         options = [(len(r), k) for k, r in enumerate(reach) if r is not None]
         _, k = min(options)
-        return ends[k], reach[k], ends[1 - k]
+        return ends[k], cast(Path, reach[k]), ends[1 - k]
 
-    def _target(self, module, letter):
+    def _target(self, module: str, letter: str) -> Target:
         path = route(self.start_links, self.origin, module)
         if path is None:
             raise PlanError(
@@ -184,12 +199,13 @@ class Planner:
             )
         return Target(module, letter, path)
 
-    def _undock(self, s, link):
+    def _undock(self, s: State, link: Link) -> Outcome:
         (m, letter), path, _ = self._actor(s, link)
         links = s.links - {link}
-        return State(links, s.angles, s.poses), [Undock(path, letter, m)]
+        steps: list[Step] = [Undock(path, letter, m)]
+        return State(links, s.angles, s.poses), steps
 
-    def _dock(self, s, link):
+    def _dock(self, s: State, link: Link) -> Outcome:
         mm = self.mm
         home = piece_of(self.modules, s.links, self.origin)
         own = [x for x in s.links if x[0] in home] + [link]
@@ -197,7 +213,7 @@ class Planner:
         pose = s.poses.back[anchor]
         cycle = self._cycle(s.links, link)
         k = len(cycle)
-        tries = []
+        tries: list[tuple[int, dict[str, tuple[float, ...]]]] = []
         for kinds in (1, 2):
             seeds = [dict(s.angles)]
             for sign in (1, -1):
@@ -224,13 +240,15 @@ class Planner:
             new = Poses(mm)
             new.back = dict(s.poses.back, **poses.back)
             new.front = dict(s.poses.front, **poses.front)
-            steps = [self._motion(s, home, q)] if self._moved(s, home, q) else []
+            steps: list[Step] = [self._motion(s, home, q)] if self._moved(s, home, q) else []
             (m, letter), path, (pm, pl) = self._actor(s, link)
             steps.append(Dock(path, letter, self._target(pm, pl), m))
             return State(s.links | {link}, angles, new), steps
         return None, f"{text(link)} cannot be closed: {why}"
 
-    def _check_motion(self, s, home, own, q, link):
+    def _check_motion(
+        self, s: State, home: set[str], own: list[Link], q: Angles, link: Link
+    ) -> str | None:
         mm = self.mm
         lim = mm.joint_range
         steps = {m: tuple(deg_to_step(math.degrees(v)) for v in q[m]) for m in home}
@@ -239,7 +257,7 @@ class Planner:
         anchor = {self.origin: s.poses.back[self.origin]}
         tree = [x for x in own if x != link]
         for f in (*BETWEEN, 1.0):
-            mid = {}
+            mid: Angles = {}
             for m in home:
                 a0 = s.angles.get(m, (0.0, 0.0))
                 mid[m] = tuple(a + f * (b - a) for a, b in zip(a0, q[m], strict=True))
@@ -260,16 +278,16 @@ class Planner:
             return "the servos' whole steps leave the connectors apart"
         return None
 
-    def _moved(self, s, home, q):
+    def _moved(self, s: State, home: set[str], q: Mapping[str, Sequence[float]]) -> bool:
         return any(
             max(abs(a - b) for a, b in zip(s.angles.get(m, (0.0, 0.0)), q[m], strict=True))
             > math.radians(0.05)
             for m in home
         )
 
-    def _motion(self, s, home, q):
+    def _motion(self, s: State, home: set[str], q: Mapping[str, Sequence[float]]) -> Motion:
         poses, biggest = [], 0.0
-        for m in sorted(home, key=lambda m: (len(route(s.links, self.origin, m)), m)):
+        for m in sorted(home, key=lambda m: (len(cast(Path, route(s.links, self.origin, m))), m)):
             old = s.angles.get(m, (0.0, 0.0))
             if max(abs(a - b) for a, b in zip(old, q[m], strict=True)) <= math.radians(0.05):
                 continue
@@ -277,15 +295,15 @@ class Planner:
                 biggest, *(abs(math.degrees(a - b)) for a, b in zip(old, q[m], strict=True))
             )
             pitch, yaw = (round(math.degrees(v), 1) + 0.0 for v in q[m])
-            poses.append(Pose(route(s.links, self.origin, m), pitch, yaw, m))
+            poses.append(Pose(cast(Path, route(s.links, self.origin, m)), pitch, yaw, m))
         return Motion(tuple(poses), max(1.0, round(biggest / PLAN_SPEED, 1)))
 
-    def _cycle(self, links, link):
+    def _cycle(self, links: Links, link: Link) -> list[str]:
         """Modules on the loop that `link` would close."""
         a, _, b = link
         path = route(links, a, b) or ()
         out, here = [a], a
-        hops = {}
+        hops: dict[End, str] = {}
         for x, c, y in links:
             hops[(x, NAMES[c])] = y
             hops[(y, "b")] = x
@@ -294,7 +312,7 @@ class Planner:
             out.append(here)
         return out
 
-    def _approach(self, s, link):
+    def _approach(self, s: State, link: Link) -> Outcome:
         mm = self.mm
         home = piece_of(self.modules, s.links, self.origin)
         a, c, b = link
@@ -302,14 +320,14 @@ class Planner:
         end, why = feasible(mm, s.links, home, actor, ac, partner, s.poses)
         if end is None:
             return None, f"{text(link)} cannot be reached by an approach: {why}"
-        steps = []
+        steps: list[Step] = []
         straight = {m: (0.0, 0.0) for m in home}
         if self._moved(s, home, straight):
             steps.append(self._motion(s, home, straight))
         (m, letter), path, (pm, pl) = self._actor(s, link)
         if m not in home:  # the actor must be of the moving piece
             m, letter, (pm, pl) = actor, NAMES[ac], (partner[0], NAMES[partner[1]])
-            path = route(s.links, self.origin, m)
+            path = cast(Path, route(s.links, self.origin, m))
         steps.append(Approach(path, letter, self._target(pm, pl), m))
         angles = dict(s.angles, **straight)
         new = Poses(mm)
@@ -317,19 +335,20 @@ class Planner:
         new.front = dict(s.poses.front, **end.front)
         return State(s.links | {link}, angles, new), steps
 
-    def _small(self, s):
+    def _small(self, s: State) -> float:
         """Extra cost of an approach by a piece of fewer than four modules: short chains
         crawl poorly (the paper: snakes of more than three modules move properly)."""
         return 2.0 * max(0, 4 - len(piece_of(self.modules, s.links, self.origin)))
 
     # -- the search --------------------------------------------------------------------
-    def stranded(self, links):
+    def stranded(self, links: Links) -> bool:
         home = piece_of(self.modules, links, self.origin)
         return any(a not in home and b not in home for a, _, b in links ^ self.goal)
 
-    def search(self, start):
+    def search(self, start: State) -> tuple[State, list[Step]]:
         count = itertools.count()
         h = lambda links: len(links ^ self.goal)
+        frontier: list[tuple[float, int, float, State, list[Step]]]
         frontier = [(h(start.links), next(count), 0.0, start, [])]
         best = {start.links: 0.0}
         expanded = 0
@@ -347,10 +366,13 @@ class Planner:
                     continue
                 new, more = self.apply(s, kind, link)
                 if new is None:
-                    self.reasons[link] = more
+                    self.reasons[link] = cast(str, more)
                     continue
                 best[new_links] = g
-                heapq.heappush(frontier, (g + h(new_links), next(count), g, new, steps + more))
+                more_steps = cast(list[Step], more)
+                heapq.heappush(
+                    frontier, (g + h(new_links), next(count), g, new, steps + more_steps)
+                )
         missing = sorted(self.goal - self.start_links, key=text)
         why = [self.reasons[x] for x in missing if x in self.reasons]
         raise PlanError(
@@ -359,7 +381,9 @@ class Planner:
         )
 
 
-def plan(robot, goal, origin, mm=None):
+def plan(
+    robot: Configuration, goal: Configuration, origin: str, mm: ModuleModel | None = None
+) -> tuple[list[Step], State]:
     """Steps (plan.steps) that take `robot` to `goal` (Configurations over the same module
     names), carried out from module `origin`; PlanError says why there are none."""
     if mm is None:

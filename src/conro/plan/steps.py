@@ -9,23 +9,25 @@ observer and for checking: a controller never sees them).  Angles in degrees fro
 straight, times in seconds.
 """
 
-from typing import NamedTuple
+from typing import Any, NamedTuple
+
+Path = tuple[str, ...]  # connector letters, hop by hop
 
 
 class Target(NamedTuple):
     module: str
     connector: str  # a letter
-    path: tuple = ()  # hops from the origin on the robot as the task found it
+    path: Path = ()  # hops from the origin on the robot as the task found it
 
 
 class Undock(NamedTuple):
-    path: tuple
+    path: Path
     connector: str
     actor: str = ""
 
 
 class Dock(NamedTuple):
-    path: tuple
+    path: Path
     connector: str
     to: Target
     actor: str = ""
@@ -34,14 +36,14 @@ class Dock(NamedTuple):
 class Approach(NamedTuple):
     """The actor's piece (separate from the partner's) moves itself to the partner."""
 
-    path: tuple
+    path: Path
     connector: str
     to: Target
     actor: str = ""
 
 
 class Pose(NamedTuple):
-    path: tuple
+    path: Path
     pitch: float
     yaw: float
     actor: str = ""
@@ -50,11 +52,14 @@ class Pose(NamedTuple):
 class Motion(NamedTuple):
     """One or more modules move their joints at once, over `over` seconds."""
 
-    poses: tuple  # of Pose
+    poses: tuple[Pose, ...]
     over: float
 
 
-def step_dict(step):
+Step = Undock | Dock | Approach | Motion
+
+
+def step_dict(step: Step) -> dict[str, Any]:
     """The scenario-file form of a step (what the schema reads back)."""
     path = list(step.path) if not isinstance(step, Motion) else None
     if isinstance(step, Undock):
@@ -73,7 +78,7 @@ def step_dict(step):
     raise TypeError(f"not a plan step: {step!r}")
 
 
-def describe(step):
+def describe(step: Step) -> str:
     """A few words on a step, by module names (for comments and summaries)."""
     if isinstance(step, Undock):
         return f"{step.actor} undocks {step.actor}.{step.connector}"
@@ -90,4 +95,15 @@ def describe(step):
     raise TypeError(f"not a plan step: {step!r}")
 
 
-__all__ = ["Approach", "Dock", "Motion", "Pose", "Target", "Undock", "describe", "step_dict"]
+__all__ = [
+    "Approach",
+    "Dock",
+    "Motion",
+    "Path",
+    "Pose",
+    "Step",
+    "Target",
+    "Undock",
+    "describe",
+    "step_dict",
+]

@@ -7,22 +7,27 @@ way round.  That is all the inverse kinematics needs for an exact Jacobian.
 """
 
 from collections import deque
+from collections.abc import Iterable
 
 from ..core.ports import B
+from ..kinematics.fk import Link
+
+Half = tuple[str, str]  # (module, "back" | "front")
 
 
 class Tree:
-    def __init__(self, links, anchor):
-        adj = {}
+    def __init__(self, links: Iterable[Link], anchor: str) -> None:
+        adj: dict[str, list[Link]] = {}
         for link in links:
             a, _, b = link
             adj.setdefault(a, []).append(link)
             adj.setdefault(b, []).append(link)
         self.anchor = anchor
         self.order = [anchor]
-        self.via = {anchor: None}  # module -> (parent, link) it was reached by
-        self.loops = []
-        used = set()
+        # module -> (parent, link) it was reached by
+        self.via: dict[str, tuple[str, Link] | None] = {anchor: None}
+        self.loops: list[Link] = []
+        used: set[Link] = set()
         queue = deque([anchor])
         while queue:
             here = queue.popleft()
@@ -41,12 +46,14 @@ class Tree:
         self.modules = set(self.order)
         below = {m: {m} for m in self.order}
         for m in reversed(self.order[1:]):
-            below[self.via[m][0]] |= below[m]
-        self.turned = {}  # module -> (sign, halves its joints move)
+            parent = self.via[m]
+            assert parent is not None  # only the anchor has none
+            below[parent[0]] |= below[m]
+        self.turned: dict[str, tuple[float, set[Half]]] = {}  # module -> (sign, halves moved)
         for m in self.order:
             via = self.via[m]
             entered_by_back = via is None or via[1][2] == m
-            halves = set()
+            halves: set[Half] = set()
             for child in self.order:
                 cv = self.via[child]
                 if cv is None or cv[0] != m:
@@ -60,7 +67,7 @@ class Tree:
                 self.turned[m] = (-1.0, halves | {(m, "back")})
 
 
-def half_of(link_end_connector):
+def half_of(link_end_connector: int) -> str:
     return "back" if link_end_connector == B else "front"
 
 
