@@ -8,15 +8,20 @@ last of them started in step, and the frames its modules sent during the epoch. 
 observer has this global view; the controllers never do.
 """
 
+from collections.abc import Sequence
+from typing import Any, cast
+
 from ..core.negotiation import DONE
 from ..core.ports import NAMES
+from ..core.rules import RuleTable
 from ..core.tasks import task_name
+from ..sim.world import World
 
 
-def components(world):
+def components(world: World) -> list[list[int]]:
     """Sorted lists of names of the connected components of live modules."""
     alive, present, peer, names = world.alive, world.present, world.peer, world.names
-    seen = set()
+    seen: set[int] = set()
     out = []
     for i in range(len(names)):
         if i in seen or not (alive[i] and present[i]):
@@ -38,14 +43,14 @@ def components(world):
     return out
 
 
-def describe(world, comp, rules):
+def describe(world: World, comp: Sequence[int], rules: RuleTable) -> dict[str, Any]:
     """What the component agreed on and does now: a dict of the result file's fields."""
     names = world.names
     negs = [world.ctl[i].neg for i in comp]
     agreed = (
         all(n is not None and n.state == DONE for n in negs) and len({n.key for n in negs}) == 1
     )
-    entry = {
+    entry: dict[str, Any] = {
         "modules": [names[i] for i in comp],
         "task": None,
         "gait": None,
@@ -57,29 +62,29 @@ def describe(world, comp, rules):
     entry["task"] = task_name(negs[0].task)
     entry["gait"] = rules.gaits[negs[0].gait]
     started = world.obs.started
-    last = None
+    last: float | None = None
     for i in comp:
         t, index = started.get(i, (None, None))
         entry["behaviors"][names[i]] = rules.behaviours[index][0] if index is not None else None
         if t is not None:
             last = t if last is None or t > last else last
     if all(v is not None for v in entry["behaviors"].values()):
-        entry["converged_at"] = round(last, 6)
+        entry["converged_at"] = round(cast(float, last), 6)  # every module has started
     return entry
 
 
 class EpochLog:
     """Closes an epoch before every topology change and at the end of the run."""
 
-    def __init__(self, world, rules):
+    def __init__(self, world: World, rules: RuleTable) -> None:
         self.world = world
         self.rules = rules
-        self.epochs = []
+        self.epochs: list[dict[str, Any]] = []
         self.start = 0.0
         self.sent_at_start = list(world.sent_by)
         world.before_change = self._close
 
-    def _close(self, world, t, final=False):
+    def _close(self, world: World, t: float, final: bool = False) -> None:
         if t <= self.start and not (final and not self.epochs):
             return  # several changes at one instant make one boundary
         comps = []
@@ -102,12 +107,12 @@ class EpochLog:
         self.start = t
         self.sent_at_start = list(world.sent_by)
 
-    def finish(self, t):
+    def finish(self, t: float) -> list[dict[str, Any]]:
         self._close(self.world, t, final=True)
         return self.epochs
 
 
-def _links(world):
+def _links(world: World) -> list[str]:
     """The links present now, as text written male end first, sorted."""
     names, peer, present = world.names, world.peer, world.present
     out = []

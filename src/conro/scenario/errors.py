@@ -2,7 +2,7 @@
 
 
 class ScenarioError(ValueError):
-    def __init__(self, where, path, reason):
+    def __init__(self, where: str, path: str, reason: str) -> None:
         self.where = where
         self.path = path
         self.reason = reason

@@ -6,7 +6,9 @@ module that does not exist at that time is refused too.  Every refusal is one
 ScenarioError naming the file, the key path and the reason.
 """
 
+from collections.abc import Iterable, Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING, Any, cast
 
 import yaml
 from pydantic import ValidationError
@@ -14,22 +16,41 @@ from pydantic import ValidationError
 from ..core.params import LinkParams
 from ..core.plan import DO_DOCK, DO_UNDOCK
 from ..core.ports import index
+from ..core.rules import RuleTable
 from ..core.tasks import make_task, task_code
-from ..model import ConfigurationError, configuration, parse_link
+from ..model import Configuration, ConfigurationError, configuration, parse_link
 from ..model.shapes import seeded
-from ..plan.steps import Approach, Dock, Motion, Pose, Target, Undock
+from ..plan.steps import Approach, Dock, Motion, Pose, Step, Target, Undock
 from ..rules import RulesError, default_rules, load_rules
 from ..rules.yaml_errors import yaml_problem
 from .errors import ScenarioError
-from .schema import Robot, Scenario
+from .schema import Moved, Robot, Scenario, Task
+
+if TYPE_CHECKING:
+    from ..physics.model import ModuleModel
 
 DO = {"dock": DO_DOCK, "undock": DO_UNDOCK}
+
+Source = str | Path | dict[str, Any]  # a path, a YAML text or the data itself
+# (at, index in the file, kind, value): value as each kind of event has it (see Loaded)
+Scheduled = tuple[float, int, str, Any]
+CorePlan = tuple[tuple[tuple[int, ...], int, int], ...]  # ((hops, connector, do), ...)
 
 
 class Loaded:
     """A checked scenario, ready to run."""
 
-    def __init__(self, where, base, model, robot, params, rules, events, physics=None):
+    def __init__(
+        self,
+        where: str,
+        base: Path,
+        model: Scenario,
+        robot: Configuration,
+        params: LinkParams,
+        rules: RuleTable,
+        events: list[Scheduled],
+        physics: "ModuleModel | None" = None,
+    ) -> None:
         self.where = where  # the file (or "<scenario>") for messages
         self.base = base  # the folder relative paths are taken from
         self.model = model
@@ -42,14 +63,14 @@ class Loaded:
         self.physics = physics  # a physics ModuleModel, or None for the simulator
 
 
-def _key_path(loc):
+def _key_path(loc: Iterable[int | str]) -> str:
     out = ""
     for part in loc:
         out += f"[{part}]" if isinstance(part, int) else (f".{part}" if out else str(part))
     return out
 
 
-def _source(source):
+def _source(source: Source) -> tuple[str, Path, dict[str, Any]]:
     """(where, base folder, data) from a path, a YAML string or a dict."""
     if isinstance(source, dict):
         return "<scenario>", Path.cwd(), source
@@ -83,7 +104,7 @@ def _source(source):
     return where, base, data
 
 
-def load_scenario(source):
+def load_scenario(source: Source) -> Loaded:
     where, base, data = _source(source)
     try:
         if isinstance(data.get("robot"), dict):  # report the explicit form's own errors
@@ -133,13 +154,13 @@ def load_scenario(source):
     return Loaded(where, base, model, robot, params, rules, events, physics)
 
 
-def _module_model():
+def _module_model() -> "ModuleModel":
     from ..physics.model import ModuleModel
 
     return ModuleModel()
 
 
-def _physics(where, given):
+def _physics(where: str, given: bool | dict[str, float | str]) -> "ModuleModel | None":
     """The physics parameter table the scenario asks for (None: no physics)."""
     if given is False:
         return None
@@ -170,7 +191,7 @@ def _physics(where, given):
         raise ScenarioError(where, "physics", str(e)) from None
 
 
-def follow(cfg, start, hops):
+def follow(cfg: Configuration, start: str, hops: Iterable[str]) -> str | None:
     """The module reached from `start` along connector letters `hops`, or None."""
     here = start
     for letter in hops:
@@ -181,15 +202,15 @@ def follow(cfg, start, hops):
     return here
 
 
-def _plan(where, key, cfg, task, mm):
+def _plan(where: str, key: str, cfg: Configuration, task: Task, mm: "ModuleModel") -> list[Step]:
     """(steps, core plan) of a task's hand-written plan: the steps as conro.plan.steps
     forms, each path followed on the robot as it is when the step leaves (`to:` paths on
     the robot as the task found it), every motion within the joint range; the core plan
     as today's controller takes it, ((hops, connector, do), ...) of the docks and undocks."""
     start, now = cfg, cfg
-    steps = []
+    steps: list[Step] = []
 
-    def actor(path, at):
+    def actor(path: Sequence[str], at: str) -> str:
         there = follow(now, task.module, path)
         if there is None:
             raise ScenarioError(
@@ -197,11 +218,13 @@ def _plan(where, key, cfg, task, mm):
             )
         return there
 
+    assert task.plan is not None  # called for a task with a plan
     for k, step in enumerate(task.plan):
         at = f"{key}.plan[{k}]"
         if step.do is None:
-            moved = [step] if step.pose is not None else step.together
-            poses = []
+            # a pose step has a path and a pose, as each module of a `together` step has
+            moved = cast(list[Moved], [step] if step.pose is not None else step.together)
+            poses: list[Pose] = []
             for j, m in enumerate(moved):
                 mkey = at if step.pose is not None else f"{at}.together[{j}]"
                 for joint in ("pitch", "yaw"):
@@ -216,18 +239,19 @@ def _plan(where, key, cfg, task, mm):
                 if any(p.actor == name for p in poses):
                     raise ScenarioError(where, mkey + ".path", f"{name} is moved twice")
                 poses.append(Pose(tuple(m.path), m.pose.pitch, m.pose.yaw, name))
-            steps.append(Motion(tuple(poses), step.over))
+            steps.append(Motion(tuple(poses), cast(float, step.over)))  # a motion has `over`
             continue
-        name = actor(step.path, at + ".path")
+        # the schema: a dock, undock or approach step has its path and connector
+        path, connector = cast(list[str], step.path), cast(str, step.connector)
+        name = actor(path, at + ".path")
         if step.do == "undock":
-            link = now.link_at(name, step.connector)
+            link = now.link_at(name, connector)
             if link is None:
-                raise ScenarioError(
-                    where, at, f"{name}.{step.connector} is free when the step leaves"
-                )
+                raise ScenarioError(where, at, f"{name}.{connector} is free when the step leaves")
             now = now.without_link(link)
-            steps.append(Undock(tuple(step.path), step.connector, name))
+            steps.append(Undock(tuple(path), connector, name))
             continue
+        assert step.to is not None  # the schema: a dock or an approach has `to:`
         target = follow(start, task.module, step.to.path)
         if target is None:
             raise ScenarioError(
@@ -247,14 +271,16 @@ def _plan(where, key, cfg, task, mm):
             raise ScenarioError(
                 where, at, f"{name} and {target} are one piece: that is a dock, not an approach"
             )
-        form = Dock if step.do == "dock" else Approach
         to = Target(target, step.to.connector, tuple(step.to.path))
-        steps.append(form(tuple(step.path), step.connector, to, name))
+        if step.do == "dock":
+            steps.append(Dock(tuple(path), connector, to, name))
+        else:
+            steps.append(Approach(tuple(path), connector, to, name))
         now = joined
     return steps
 
 
-def core_plan(steps):
+def core_plan(steps: Iterable[Step]) -> CorePlan:
     """Today's controller plan, ((hops, connector, do), ...): its docks and undocks (an
     approach goes as a dock; joint motions are not carried yet)."""
     out = []
@@ -266,10 +292,11 @@ def core_plan(steps):
     return tuple(out)
 
 
-def _planned(where, key, cfg, task, mm):
+def _planned(where: str, key: str, cfg: Configuration, task: Task, mm: "ModuleModel") -> list[Step]:
     """The steps the planner finds from the robot of the task's time to its `to:` goal."""
     from ..plan import PlanError, plan
 
+    assert task.to is not None  # called for a task with a goal
     spec = task.to if isinstance(task.to, str) else task.to.model_dump()
     try:
         goal = configuration(spec)
@@ -282,20 +309,24 @@ def _planned(where, key, cfg, task, mm):
     return steps
 
 
-def _alive(where, cfg, failed, name, key, at):
+def _alive(
+    where: str, cfg: Configuration, failed: set[str], name: str, key: str, at: float
+) -> None:
     if name not in cfg:
         raise ScenarioError(where, key, f"no module {name!r} at time {at}")
     if name in failed:
         raise ScenarioError(where, key, f"module {name!r} has failed by time {at}")
 
 
-def _replay(where, model, robot, rules, mm):
+def _replay(
+    where: str, model: Scenario, robot: Configuration, rules: RuleTable, mm: "ModuleModel"
+) -> list[Scheduled]:
     """Check each event against the configuration of its time; returns them in order.
     `mm`: the module model whose joint range and geometry plans are checked against."""
     order = sorted(range(len(model.events)), key=lambda i: model.events[i].at)
     cfg = robot
-    failed = set()
-    out = []
+    failed: set[str] = set()
+    out: list[Scheduled] = []
     for i in order:
         ev = model.events[i]
         kind = ev.kind
@@ -308,7 +339,7 @@ def _replay(where, model, robot, rules, mm):
             if kind == "task":
                 _alive(where, cfg, failed, value.module, key + ".module", ev.at)
                 task = make_task(value.name, value.priority)
-                steps = None
+                steps: list[Step] | None = None
                 if value.plan:
                     steps = _plan(where, key, cfg, value, mm)
                 elif value.to is not None:

@@ -1,21 +1,43 @@
 """Run a checked scenario in the simulator and gather the result file (SPEC section 9)."""
 
 import json
+import os
+from collections.abc import Callable, Collection, Iterable
+from typing import TYPE_CHECKING, Any, cast
+
+import numpy as np
+import numpy.typing as npt
 
 from ..core.ports import index
 from ..core.registry import kind_name
-from ..plan.steps import Approach, Dock
+from ..core.rules import RuleTable
+from ..plan.steps import Approach, Dock, Step
 from ..sim.build import link_ports
 from ..sim.observer import Observer
 from ..sim.world import World
 from .epochs import EpochLog, components, describe
-from .load import Loaded, load_scenario
+from .load import Loaded, Source, load_scenario
+from .schema import Expect
+
+if TYPE_CHECKING:
+    from ..physics.model import ModuleModel
+    from ..physics.video import Recorder
+    from ..physics.world import PhysicsWorld
 
 STEPS = 200  # progress reports per run
 
 
 class Result:
-    def __init__(self, loaded, world, epochs, checks, physics=None):
+    stills: dict[float, npt.NDArray[np.uint8]]  # video frames kept (run_scenario's stills)
+
+    def __init__(
+        self,
+        loaded: Loaded,
+        world: World,
+        epochs: list[dict[str, Any]],
+        checks: list[dict[str, Any]],
+        physics: "ModuleModel | None" = None,
+    ) -> None:
         self.loaded = loaded
         self.physics = physics  # the physics ModuleModel of the run, or None
         self.world = world
@@ -23,13 +45,13 @@ class Result:
         self.checks = checks
 
     @property
-    def ok(self):
+    def ok(self) -> bool:
         return all(c["ok"] for c in self.checks)
 
-    def to_dict(self):
+    def to_dict(self) -> dict[str, Any]:
         m = self.loaded.model
         kinds = self.world.frames_by_kind
-        out = {
+        out: dict[str, Any] = {
             "scenario": m.name,
             "seed": m.seed,
             "until": m.until,
@@ -44,15 +66,15 @@ class Result:
         if self.physics is not None:
             out["physics"] = {
                 "parameters": self.physics.values,
-                "warnings": self.world.warnings(),
+                "warnings": cast("PhysicsWorld", self.world).warnings(),  # a physics run's
             }
         return out
 
-    def to_json(self):
+    def to_json(self) -> str:
         return json.dumps(self.to_dict(), indent=2) + "\n"
 
 
-def _schedule(world, loaded):
+def _schedule(world: World, loaded: Loaded) -> None:
     for at, _, kind, value in loaded.events:
         if kind == "task":
             module, task, _, steps = value
@@ -67,7 +89,7 @@ def _schedule(world, loaded):
             world.schedule(at, kind, value)
 
 
-def _contacts(steps):
+def _contacts(steps: Iterable[Step]) -> Callable[[World, float], None]:
     """Tell the world where each docking step's connector will find its partner.
 
     The simulator has no geometry yet: a plan's `to:` (resolved to module names when the
@@ -75,7 +97,7 @@ def _contacts(steps):
     together.  A host with geometry (physics) decides by the capture rule instead.
     """
 
-    def register(world, t):
+    def register(world: World, t: float) -> None:
         for step in steps:
             if isinstance(step, (Dock, Approach)):
                 world.contacts[(step.actor, index(step.connector))] = (
@@ -86,10 +108,12 @@ def _contacts(steps):
     return register
 
 
-def _caption(log, rules):
+def _caption(
+    log: EpochLog, rules: RuleTable
+) -> Callable[["PhysicsWorld", Iterable[Collection[int]]], list[str]]:
     """The video's caption: time and epoch, then each piece's modules and gait."""
 
-    def caption(world, pieces):
+    def caption(world: "PhysicsWorld", pieces: Iterable[Collection[int]]) -> list[str]:
         lines = [f"t = {world.t_phys:5.1f} s    epoch {len(log.epochs) + 1}"]
         for members in pieces:
             live = sorted((i for i in members if world.alive[i]), key=lambda i: world.names[i])
@@ -105,10 +129,10 @@ def _caption(log, rules):
     return caption
 
 
-def _expectations(world, loaded, checks):
+def _expectations(world: World, loaded: Loaded, checks: list[dict[str, Any]]) -> None:
     rules = loaded.rules
     for ex in loaded.model.expect:
-        entry = {"at": ex.at, "component": list(ex.component)}
+        entry: dict[str, Any] = {"at": ex.at, "component": list(ex.component)}
         if ex.gait is not None:
             entry["gait"] = ex.gait
         if ex.task is not None:
@@ -116,9 +140,9 @@ def _expectations(world, loaded, checks):
         entry["ok"] = False
         checks.append(entry)
 
-        def look(w, t, ex=ex, entry=entry):
+        def look(w: World, t: float, ex: Expect = ex, entry: dict[str, Any] = entry) -> None:
             wanted = set(ex.component)
-            found = []  # the components that hold any of the modules named
+            found: list[dict[str, Any]] = []  # the components that hold any of the modules named
             for comp in components(w):
                 names = [w.names[i] for i in comp]
                 if wanted & set(names):
@@ -135,7 +159,7 @@ def _expectations(world, loaded, checks):
         world.schedule(ex.at, "call", look)
 
 
-def _world(loaded, trace, physics):
+def _world(loaded: Loaded, trace: bool, physics: "ModuleModel | None") -> World:
     robot = loaded.robot
     kw = dict(
         seed=loaded.model.seed,
@@ -152,8 +176,14 @@ def _world(loaded, trace, physics):
 
 
 def run_scenario(
-    source, trace=False, progress=None, physics=None, video=None, setup=None, stills=()
-):
+    source: Loaded | Source,
+    trace: bool = False,
+    progress: Callable[[float, float], None] | None = None,
+    physics: "bool | ModuleModel | None" = None,
+    video: str | os.PathLike[str] | None = None,
+    setup: Callable[[World], None] | None = None,
+    stills: Iterable[float] = (),
+) -> Result:
     """Run a scenario (a path, a YAML string, a dict, or what load_scenario returned);
     returns its Result.
 
@@ -180,13 +210,13 @@ def run_scenario(
         physics = loaded.physics
     world = _world(loaded, trace, physics)
     log = EpochLog(world, loaded.rules)
-    recorder = None
+    recorder: Recorder | None = None
     if video is not None:
-        from ..physics.video import Recorder
+        from ..physics.video import Recorder as VideoRecorder
 
-        recorder = Recorder(world, video, stills=stills, caption=_caption(log, loaded.rules))
+        recorder = VideoRecorder(world, video, stills=stills, caption=_caption(log, loaded.rules))
     _schedule(world, loaded)
-    checks = []
+    checks: list[dict[str, Any]] = []
     _expectations(world, loaded, checks)
     if setup is not None:
         setup(world)

@@ -5,7 +5,7 @@ breaks the rules, an event on a module that does not exist at that time) is chec
 load.py, which replays the events on the configuration.
 """
 
-from typing import Literal
+from typing import Literal, Self
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
@@ -98,7 +98,7 @@ class Step(Strict):
     """seconds a joint motion takes"""
 
     @model_validator(mode="after")
-    def _one_form(self):
+    def _one_form(self) -> Self:
         forms = [k for k in ("do", "pose", "together") if getattr(self, k) is not None]
         if len(forms) != 1:
             raise ValueError(STEP_FORMS)
@@ -139,7 +139,7 @@ class Task(Strict):
     """reconfigure: the task taken up when the plan is over (default move)"""
 
     @model_validator(mode="after")
-    def _plan_only_for_reconfigure(self):
+    def _plan_only_for_reconfigure(self) -> Self:
         if self.name == "reconfigure" and not self.plan and self.to is None:
             raise ValueError("a reconfigure task needs a plan or a goal (`to:`)")
         if self.name == "reconfigure" and self.plan and self.to is not None:
@@ -182,7 +182,7 @@ class Event(Strict):
     """probability that a frame or a probing pulse is lost (default 0)"""
 
     @model_validator(mode="after")
-    def _exactly_one(self):
+    def _exactly_one(self) -> Self:
         given = [k for k in EVENT_KINDS if getattr(self, k) is not None]
         if len(given) != 1:
             raise ValueError(
@@ -193,7 +193,7 @@ class Event(Strict):
         return self
 
     @property
-    def kind(self):
+    def kind(self) -> str:
         return next(k for k in EVENT_KINDS if getattr(self, k) is not None)
 
 
