@@ -9,22 +9,26 @@ is then run again alone, and only a job that breaks a pool on its own is recorde
 
 import multiprocessing
 import os
-from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from collections.abc import Callable, Generator
+from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 
 from .job import failed, quiet_worker, run_job
+from .schema import JobResult, Spec
+
+Results = Generator[tuple[Spec, JobResult], None, None]
 
 _DIED = "the worker process died while running this job (killed, out of memory or crashed)"
 
 
-def cores():
+def cores() -> int:
     try:
         return len(os.sched_getaffinity(0))
     except AttributeError:  # not on Linux
         return os.cpu_count() or 1
 
 
-def _terminate(pool):
+def _terminate(pool: ProcessPoolExecutor) -> None:
     """Stop the workers now (a running job is lost; a rerun does it again)."""
     stop = getattr(pool, "terminate_workers", None)  # Python 3.14
     if stop is not None:
@@ -37,24 +41,26 @@ def _terminate(pool):
 class LocalEngine:
     name = "local"
 
-    def __init__(self, workers=None, job=run_job):
+    def __init__(
+        self, workers: int | None = None, job: Callable[[Spec], JobResult] = run_job
+    ) -> None:
         self.workers = workers or cores()
         self.job = job  # what a worker runs for each spec (tests give their own)
 
-    def describe(self):
+    def describe(self) -> str:
         return f"{self.workers} worker process{'es' if self.workers != 1 else ''} on this machine"
 
-    def run(self, specs):
+    def run(self, specs: list[Spec]) -> Results:
         """Yield (spec, outcome of the job) as jobs finish, in any order."""
         todo = list(reversed(specs))  # pop() takes them in the given order
-        suspects = []  # running when a pool broke: each is run again alone
+        suspects: list[Spec] = []  # running when a pool broke: each is run again alone
         while todo or suspects:
             if suspects:
                 yield from self._pool([suspects.pop()], 1, suspects, alone=True)
             else:
                 yield from self._pool(todo, self.workers, suspects, alone=False)
 
-    def _pool(self, todo, workers, suspects, alone):
+    def _pool(self, todo: list[Spec], workers: int, suspects: list[Spec], alone: bool) -> Results:
         """Run `todo` (popped from its end) on a new pool until it is empty or the pool
         breaks; the jobs running then go to `suspects` (or, run alone, fail)."""
         pool = ProcessPoolExecutor(
@@ -62,7 +68,7 @@ class LocalEngine:
             mp_context=multiprocessing.get_context("spawn"),
             initializer=quiet_worker,
         )
-        running = {}
+        running: dict[Future[JobResult], Spec] = {}
         broke = clean = False
         try:
             while todo or running:
@@ -100,5 +106,5 @@ class LocalEngine:
                 pool.shutdown(wait=True, cancel_futures=True)
 
 
-def _lost(spec, error):
+def _lost(spec: Spec, error: str) -> JobResult:
     return {"line": failed(spec, error), "wall_s": None, "worker": None, "video": None}

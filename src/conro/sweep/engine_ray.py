@@ -7,12 +7,17 @@ same conro installed (`pip install 'conro[ray]'`).  A job carries everything it 
 a job's result, or its error, comes back in its results line.
 """
 
+import logging
+from collections.abc import Generator
+from typing import Any
+
 from .job import failed, run_job
+from .schema import JobResult, Spec
 
 RETRIES = 1  # Ray runs a task again once if its worker died, then the job is recorded failed
 
 
-def available():
+def available() -> bool:
     try:
         import ray  # noqa: F401
     except ImportError:
@@ -23,19 +28,19 @@ def available():
 class RayEngine:
     name = "ray"
 
-    def __init__(self, workers=None, address=None):
+    def __init__(self, workers: int | None = None, address: str | None = None) -> None:
         self.workers = workers
         self.address = address
-        self.cpus = None
+        self.cpus: float | None = None
 
-    def describe(self):
+    def describe(self) -> str:
         where = f"the Ray cluster at {self.address}" if self.address else "a local Ray"
         return f"{where} ({self.cpus:g} CPUs)" if self.cpus else where
 
-    def run(self, specs):
+    def run(self, specs: list[Spec]) -> Generator[tuple[Spec, JobResult], None, None]:
         import ray
 
-        local = {} if self.address else {"num_cpus": self.workers}
+        local: dict[str, Any] = {} if self.address else {"num_cpus": self.workers}
         if not self.address:
             # A Ray of our own serves this machine alone: keep it on the loopback.
             local["_node_ip_address"] = "127.0.0.1"
@@ -44,10 +49,10 @@ class RayEngine:
             address=self.address or "local",
             include_dashboard=False,
             log_to_driver=False,
-            logging_level="ERROR",
+            logging_level=logging.ERROR,
             **local,
         )
-        running = {}
+        running: dict[Any, Spec] = {}  # Ray's object refs
         try:
             self.cpus = ray.cluster_resources().get("CPU", 1)
             # Keep the cluster busy but the queue short, so that Ctrl-C has little to undo;

@@ -5,6 +5,12 @@ summaries and plots need one number per job, so `scalars` folds the components: 
 has converged when its last component has, messages add up, speeds and distances average.
 """
 
+from collections.abc import Iterable
+from typing import Any
+
+from ..scenario import Result
+from .schema import Line
+
 # Per component of the last epoch, in this order; speed only where physics ran.
 COMPONENT = (
     "modules",
@@ -36,7 +42,7 @@ UNITS = {
 }
 
 
-def reduce(result):
+def reduce(result: Result) -> dict[str, Any]:
     """The figures of a finished run (a scenario Result) for its results line."""
     d = result.to_dict()
     last = d["epochs"][-1]
@@ -50,12 +56,12 @@ def reduce(result):
     }
 
 
-def _mean(values):
-    values = [v for v in values if v is not None]
-    return sum(values) / len(values) if values else None
+def _mean(values: Iterable[float | None]) -> float | None:
+    given = [v for v in values if v is not None]
+    return sum(given) / len(given) if given else None
 
 
-def scalars(line):
+def scalars(line: Line) -> dict[str, Any]:
     """{figure: number or None} of one job (None for a failed job)."""
     if not line.get("ok"):
         return dict.fromkeys(SCALARS)

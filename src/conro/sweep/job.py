@@ -15,22 +15,23 @@ from pathlib import Path
 
 from ..scenario import ScenarioError, run_scenario
 from .figures import reduce
+from .schema import JobResult, Line, Spec
 
 PHYSICS = ("mujoco", "imageio", "imageio_ffmpeg", "PIL")  # what conro[physics] brings
 
 
-def quiet_worker():
+def quiet_worker() -> None:
     """Process-pool initializer: Ctrl-C is the driver's to handle, not each worker's."""
     import signal
 
     signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
-def failed(spec, error):
+def failed(spec: Spec, error: str) -> Line:
     return {"params": spec["params"], "job": spec["job"], "ok": False, "error": error}
 
 
-def run_job(spec):
+def run_job(spec: Spec) -> JobResult:
     """{"line": results line, "wall_s": seconds, "worker": host:pid, "video": bytes or None}."""
     start = time.perf_counter()
     tmp = Path(tempfile.mkdtemp(prefix="conro-job-"))

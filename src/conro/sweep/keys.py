@@ -14,14 +14,19 @@ reaches into it.
 import re
 import types
 import typing
+from collections.abc import Sequence
+from typing import Any
 
 from pydantic import BaseModel
 
 from ..physics.model import DEFAULTS as PHYSICS_DEFAULTS
 from ..scenario.schema import Scenario
 
+Token = str | int  # a mapping's key or a list's index
+Tokens = list[Token]
+
 # Mappings whose keys the schema leaves open (dict[str, ...]): the keys they accept.
-_OPEN = {("physics",): tuple(sorted(PHYSICS_DEFAULTS))}
+_OPEN: dict[tuple[Token, ...], tuple[str, ...]] = {("physics",): tuple(sorted(PHYSICS_DEFAULTS))}
 
 _KEY = re.compile(r"[A-Za-z_]\w*(?:\.[A-Za-z_]\w*|\[[0-9]+\])*")
 _TOKEN = re.compile(r"([A-Za-z_]\w*)|\[([0-9]+)\]")
@@ -31,32 +36,32 @@ class KeyProblem(ValueError):
     """A key that is malformed, unknown, or reaches nothing (the message says which)."""
 
 
-def parse(key):
+def parse(key: object) -> Tokens:
     """'events[0].task.module' -> ['events', 0, 'task', 'module']."""
     if not isinstance(key, str) or not _KEY.fullmatch(key):
         raise KeyProblem(f"{key!r} is not a key (write e.g. link.loss or events[0].at)")
     return [name or int(i) for name, i in _TOKEN.findall(key)]
 
 
-def show(tokens):
+def show(tokens: Sequence[Token]) -> str:
     out = ""
     for t in tokens:
         out += f"[{t}]" if isinstance(t, int) else (f".{t}" if out else t)
     return out
 
 
-def _options(tp):
+def _options(tp: Any) -> list[Any]:
     """The alternatives of an annotation: X | Y | None -> [X, Y, NoneType]."""
     if typing.get_origin(tp) in (typing.Union, types.UnionType):
         return [a for arg in typing.get_args(tp) for a in _options(arg)]
     return [tp]
 
 
-def _model(tp):
+def _model(tp: Any) -> type[BaseModel] | None:
     return next((t for t in _options(tp) if isinstance(t, type) and issubclass(t, BaseModel)), None)
 
 
-def _item(tp):
+def _item(tp: Any) -> Any:
     """The item type of a list annotation among the alternatives, or None."""
     for t in _options(tp):
         if typing.get_origin(t) is list:
@@ -64,18 +69,20 @@ def _item(tp):
     return None
 
 
-def _describe(value):
+def _describe(value: object) -> str:
     return f"{value!r}" if isinstance(value, str | bool | int | float) else type(value).__name__
 
 
-def _walk(data, tokens, create):
+def _walk(data: dict[str, Any], tokens: Tokens, create: bool) -> tuple[Any, Token]:
     """The container that holds the last token, and that token.
 
     With create=True, `data` is changed on the way (missing default mappings made, physics
     true turned into {}); with create=False it is only looked at.  Reasons name the part
     of the key that fails; the caller names the key.
     """
-    tp, node, here = Scenario, data, []
+    tp: Any = Scenario  # the annotation of what `node` is, in the schema
+    node: Any = data
+    here: Tokens = []
     for depth, token in enumerate(tokens):
         last = depth == len(tokens) - 1
         where = show(here)
@@ -109,9 +116,9 @@ def _walk(data, tokens, create):
             raise KeyProblem(f"{where} is {_describe(node)} in the base scenario, not a mapping")
         fields = model.model_fields
         if token not in fields:
-            known = ", ".join(fields)
+            listed = ", ".join(fields)
             scope = f"in {where}" if where else "in a scenario"
-            raise KeyProblem(f"unknown key {token!r} {scope} (known: {known})")
+            raise KeyProblem(f"unknown key {token!r} {scope} (known: {listed})")
         if last:
             return node, token
         here.append(token)
@@ -134,20 +141,20 @@ def _walk(data, tokens, create):
     raise AssertionError("unreachable")
 
 
-def check(data, key):
+def check(data: dict[str, Any], key: object) -> Tokens:
     """Parse `key` and check it against the base scenario `data`; returns its tokens."""
     tokens = parse(key)
     _walk(data, tokens, create=False)
     return tokens
 
 
-def assign(data, tokens, value):
+def assign(data: dict[str, Any], tokens: Tokens, value: Any) -> None:
     """Set the key in `data` (changed in place)."""
     node, last = _walk(data, tokens, create=True)
     node[last] = value
 
 
-def overlaps(a, b):
+def overlaps(a: Sequence[Token], b: Sequence[Token]) -> bool:
     """True when one key lies inside the other (link and link.loss)."""
     n = min(len(a), len(b))
     return a[:n] == b[:n]

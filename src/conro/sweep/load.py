@@ -16,7 +16,9 @@ import hashlib
 import itertools
 import json
 import os
+from collections.abc import Iterable
 from pathlib import Path
+from typing import Any
 
 import yaml
 from pydantic import ValidationError
@@ -25,13 +27,23 @@ from .. import __version__
 from ..rules.yaml_errors import yaml_problem
 from . import keys
 from .errors import SweepError
-from .schema import CASE, SweepFile
+from .schema import CASE, Params, Spec, SweepFile
+
+Case = tuple[str | int | None, dict[str, tuple[keys.Tokens, Any]]]  # (label, {key: ...})
 
 
 class Sweep:
     """A checked sweep: its name, grid keys and jobs (in the file's order)."""
 
-    def __init__(self, where, name, grid_keys, case_keys, jobs, video):
+    def __init__(
+        self,
+        where: str,
+        name: str,
+        grid_keys: list[str],
+        case_keys: list[str],
+        jobs: list[Spec],
+        video: str | None,
+    ) -> None:
         self.where = where
         self.name = name
         self.grid_keys = grid_keys  # in the file's order
@@ -40,16 +52,16 @@ class Sweep:
         self.video = video
 
     @property
-    def param_keys(self):
+    def param_keys(self) -> list[str]:
         return self.case_keys + [k for k in self.grid_keys if k not in self.case_keys]
 
 
-def params_key(params):
+def params_key(params: Any) -> str:
     """A job's identity: its params as canonical JSON."""
     return json.dumps(params, sort_keys=True, separators=(",", ":"))
 
 
-def _read_yaml(where, key, path, what):
+def _read_yaml(where: str, key: str, path: Path, what: str) -> Any:
     shown = "" if str(path) == where else f"{path}: "
     try:
         text = Path(path).read_text(encoding="utf-8")
@@ -69,7 +81,7 @@ def _read_yaml(where, key, path, what):
         ) from None
 
 
-def _schema(where, data):
+def _schema(where: str, data: dict[str, Any]) -> SweepFile:
     try:
         return SweepFile.model_validate(data)
     except ValidationError as e:
@@ -78,7 +90,7 @@ def _schema(where, data):
         raise SweepError(where, keys.show(loc), err["msg"].removeprefix("Value error, ")) from None
 
 
-def _base(where, folder, scenario):
+def _base(where: str, folder: Path, scenario: str | dict[str, Any]) -> tuple[dict[str, Any], Path]:
     """(base scenario data, the folder its relative paths are taken from)."""
     if isinstance(scenario, dict):
         return scenario, folder
@@ -89,9 +101,11 @@ def _base(where, folder, scenario):
     return data, path.parent
 
 
-def _checked(where, base, prefix, mapping):
+def _checked(
+    where: str, base: dict[str, Any], prefix: str, mapping: Iterable[str]
+) -> dict[str, keys.Tokens]:
     """{key: tokens} for one mapping of dotted keys (the grid, or one case)."""
-    out = {}
+    out: dict[str, keys.Tokens] = {}
     for key in mapping:
         try:
             tokens = keys.check(base, key)
@@ -104,9 +118,12 @@ def _checked(where, base, prefix, mapping):
     return out
 
 
-def _cases(where, base, model, grid):
+def _cases(
+    where: str, base: dict[str, Any], model: SweepFile, grid: dict[str, keys.Tokens]
+) -> list[Case]:
     """[(label or None, {key: (tokens, value)})] of the cases, checked."""
-    out, labels = [], set()
+    out: list[Case] = []
+    labels: set[str | int | None] = set()
     for i, case in enumerate(model.cases):
         label = case.get(CASE)
         if label is not None and not isinstance(label, str | int):
@@ -127,11 +144,11 @@ def _cases(where, base, model, grid):
 class _Rules:
     """Rule files read once each; a job carries the text, not the path."""
 
-    def __init__(self, where):
+    def __init__(self, where: str) -> None:
         self.where = where
-        self.texts = {}
+        self.texts: dict[Path, str] = {}
 
-    def get(self, key, folder, value):
+    def get(self, key: str, folder: Path, value: object) -> dict[str, str] | None:
         if not isinstance(value, str):
             return None  # not a path: the job's scenario check refuses it
         path = Path(value) if Path(value).is_absolute() else Path(os.path.normpath(folder / value))
@@ -149,13 +166,13 @@ class _Rules:
         return {"file": str(path), "text": self.texts[path]}
 
 
-def _fingerprint(scenario, rules):
+def _fingerprint(scenario: dict[str, Any], rules: str | None) -> str:
     """Same scenario and rule text under the same conro: the same job (results reused)."""
     blob = json.dumps([__version__, scenario, rules], sort_keys=True, default=str)
     return hashlib.sha256(blob.encode()).hexdigest()[:16]
 
 
-def load_sweep(path):
+def load_sweep(path: str | os.PathLike[str]) -> Sweep:
     """A checked Sweep from a sweep file; SweepError if anything is wrong with it."""
     path = Path(path)
     where = str(path)
@@ -177,10 +194,11 @@ def load_sweep(path):
     grid = _checked(where, base, "grid", model.grid)
     cases = _cases(where, base, model, grid) or [(None, {})]
     rules = _Rules(where)
-    jobs, seen = [], {}
+    jobs: list[Spec] = []
+    seen: dict[str, int] = {}
     for c, (label, given) in enumerate(cases):
         for combo in itertools.product(*model.grid.values()):
-            params = {} if label is None else {CASE: label}
+            params: Params = {} if label is None else {CASE: label}
             params.update({k: v for k, (_, v) in given.items()})
             params.update(zip(model.grid, combo, strict=True))
             identity = params_key(params)
@@ -206,7 +224,9 @@ def load_sweep(path):
     return Sweep(where, model.name or path.stem, list(model.grid), case_keys, jobs, model.video)
 
 
-def _job(base, params, tokens, video):
+def _job(
+    base: dict[str, Any], params: Params, tokens: dict[str, keys.Tokens], video: str | None
+) -> Spec:
     """One job: its params and its whole scenario (the base with the params set)."""
     scenario = copy.deepcopy(base)
     for key, value in params.items():

@@ -6,11 +6,15 @@ jobs whose scenario changed are run again, and `force` runs everything again.  L
 jobs that are no longer in the sweep are kept, but not summed up.
 """
 
+import os
 import re
+from collections.abc import Generator
 from contextlib import closing
 from pathlib import Path
+from typing import Protocol
 
-from .load import params_key
+from .load import Sweep, params_key
+from .schema import JobResult, Line, Params, Spec
 from .store import Store, write_atomic
 from .summary import csv_text
 
@@ -18,32 +22,44 @@ SUMMARY = "summary.csv"
 VIDEOS = "videos"
 
 
+class Engine(Protocol):
+    """What runs the jobs (engine_local.LocalEngine, engine_ray.RayEngine)."""
+
+    name: str
+
+    def describe(self) -> str: ...
+
+    def run(self, specs: list[Spec]) -> Generator[tuple[Spec, JobResult], None, None]:
+        """Yield (spec, what the job sent back) as jobs finish, in any order."""
+        ...
+
+
 class Progress:
     """What the caller hears: start(total, skipped, engine), then done(line) per job."""
 
-    def start(self, total, skipped, engine):
+    def start(self, total: int, skipped: int, engine: Engine) -> None:
         pass
 
-    def done(self, line):
+    def done(self, line: Line) -> None:
         pass
 
 
 class Outcome:
-    def __init__(self, total, skipped):
+    def __init__(self, total: int, skipped: int) -> None:
         self.total = total  # jobs in the sweep
         self.skipped = skipped  # done before this run
         self.ran = 0
         self.failed = 0  # of this run
-        self.lines = []  # every job's line, in the sweep's order (when finished)
+        self.lines: list[Line] = []  # every job's line, in the sweep's order (when finished)
         self.others = 0  # lines in the folder of jobs not in this sweep
 
 
-def _slug(params, job):
+def _slug(params: Params, job: str) -> str:
     text = ",".join(f"{k}={v}" for k, v in params.items())
     return re.sub(r"[^A-Za-z0-9.=,_-]+", "-", text)[:120] + "-" + job[:8]
 
 
-def finished(sweep, out):
+def finished(sweep: Sweep, out: str | os.PathLike[str]) -> tuple[list[Line], dict[str, Line]]:
     """(lines of the sweep's jobs found in folder `out`, in the sweep's order; {params
     key: timing}) — what a finished (or half-finished) sweep left there."""
     store = Store(out)
@@ -52,7 +68,13 @@ def finished(sweep, out):
     return [lines[k] for k in order if k in lines], store.timing_lines()
 
 
-def run_sweep(sweep, out, engine, force=False, progress=None):
+def run_sweep(
+    sweep: Sweep,
+    out: str | os.PathLike[str],
+    engine: Engine,
+    force: bool = False,
+    progress: Progress | None = None,
+) -> Outcome:
     """Run `sweep` (load_sweep's) into folder `out` on `engine`; returns an Outcome.
 
     Raises store.Busy if another sweep is writing into `out`, and KeyboardInterrupt
@@ -65,7 +87,7 @@ def run_sweep(sweep, out, engine, force=False, progress=None):
     try:
         wanted = {params_key(j["params"]): j for j in sweep.jobs}
 
-        def still_good(line):
+        def still_good(line: Line) -> bool:
             job = wanted.get(params_key(line["params"]))
             if job is None:
                 return True  # another sweep's job: kept

@@ -20,6 +20,14 @@ from pydantic import BaseModel, ConfigDict, Field
 
 CASE = "case"  # the one key of a case that is not a scenario key: the case's name
 
+# The plain JSON-like dicts that travel between the driver, the engines and the workers
+# (load.py, job.py, run.py): a job's params {key: value}, a job (its spec), a results
+# line, and what a worker sends back for a job (its line, wall time, worker, video bytes).
+Params = dict[str, Any]
+Spec = dict[str, Any]
+Line = dict[str, Any]
+JobResult = dict[str, Any]
+
 
 class SweepFile(BaseModel):
     model_config = ConfigDict(extra="forbid", strict=True)

@@ -14,9 +14,12 @@ not depend on where or how fast a job ran.
 import json
 import os
 import tempfile
+from collections.abc import Callable, Iterable
 from pathlib import Path
+from typing import IO
 
 from .load import params_key
+from .schema import Line
 
 RESULTS = "results.jsonl"
 TIMINGS = "timings.jsonl"
@@ -27,9 +30,10 @@ class Busy(Exception):
     """Another sweep is writing into the folder."""
 
 
-def _read(path):
+def _read(path: str | os.PathLike[str]) -> tuple[list[tuple[str, Line]], bool]:
     """[(key, line dict)] of the whole, parseable lines of a JSON-lines file."""
-    out, torn = [], False
+    out: list[tuple[str, Line]] = []
+    torn = False
     try:
         text = Path(path).read_text(encoding="utf-8")
     except FileNotFoundError:
@@ -45,7 +49,7 @@ def _read(path):
     return out, torn
 
 
-def write_atomic(path, data):
+def write_atomic(path: str | os.PathLike[str], data: bytes) -> None:
     """Write bytes to path through a temporary file beside it: never a half file."""
     fd, tmp = tempfile.mkstemp(dir=Path(path).parent, prefix=".conro-")
     try:
@@ -58,19 +62,19 @@ def write_atomic(path, data):
         raise
 
 
-def _write_lines(path, lines):
+def _write_lines(path: Path, lines: Iterable[Line]) -> None:
     write_atomic(path, "".join(json.dumps(line) + "\n" for line in lines).encode("utf-8"))
 
 
 class Store:
-    def __init__(self, folder):
+    def __init__(self, folder: str | os.PathLike[str]) -> None:
         self.folder = Path(folder)
         self.results = self.folder / RESULTS
         self.timings = self.folder / TIMINGS
-        self._lock = None
-        self._fds = {}
+        self._lock: IO[str] | None = None
+        self._fds: dict[Path, int] = {}
 
-    def open(self):
+    def open(self) -> None:
         """Make the folder and take its lock (Busy if another sweep holds it)."""
         self.folder.mkdir(parents=True, exist_ok=True)
         self._lock = open(self.folder / LOCK, "w")
@@ -85,27 +89,27 @@ class Store:
             self._lock = None
             raise Busy(str(self.folder)) from None
 
-    def _close_files(self):
+    def _close_files(self) -> None:
         for fd in self._fds.values():
             os.close(fd)
         self._fds = {}
 
-    def close(self):
+    def close(self) -> None:
         self._close_files()
         if self._lock is not None:
             self._lock.close()
             self._lock = None
 
-    def lines(self):
+    def lines(self) -> dict[str, Line]:
         """{params key: line} of the results so far (the last line of a job wins)."""
         found, _ = _read(self.results)
         return dict(found)
 
-    def timing_lines(self):
+    def timing_lines(self) -> dict[str, Line]:
         found, _ = _read(self.timings)
         return dict(found)
 
-    def keep(self, keep):
+    def keep(self, keep: Callable[[Line], bool]) -> None:
         """Start a run: keep only the lines for which keep(line) holds (whole lines only)."""
         for path in (self.results, self.timings):
             found, torn = _read(path)
@@ -113,7 +117,7 @@ class Store:
             if torn or len(kept) != len(found):
                 _write_lines(path, kept)
 
-    def _append(self, path, line):
+    def _append(self, path: Path, line: Line) -> None:
         fd = self._fds.get(path)
         if fd is None:
             fd = self._fds[path] = os.open(path, os.O_WRONLY | os.O_APPEND | os.O_CREAT, 0o644)
@@ -121,11 +125,11 @@ class Store:
         while data:  # one write() in practice; a short write goes on where it stopped
             data = data[os.write(fd, data) :]
 
-    def add(self, line, timing):
+    def add(self, line: Line, timing: Line) -> None:
         self._append(self.results, line)
         self._append(self.timings, timing)
 
-    def finish(self, order):
+    def finish(self, order: Iterable[str]) -> None:
         """Rewrite both files in the sweep's order: `order` is the params keys of its jobs;
         lines of jobs no longer in the sweep follow, as they were."""
         self._close_files()  # appends after a replace would go to the old file

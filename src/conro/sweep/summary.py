@@ -8,16 +8,20 @@ what the tables (the command's closing table, docs/experiments.md) and the plots
 import csv
 import io
 import json
+from collections.abc import Mapping, Sequence
+from typing import Any
 
 from .figures import COMPONENT, SCALARS, SHORT, scalars
-from .load import params_key
-from .schema import CASE
+from .load import Sweep, params_key
+from .schema import CASE, Line, Params
+
+Stats = tuple[float, float, float, int]  # (mean, lowest, highest, jobs with the figure)
 
 SEED = "seed"
 NAMES_SHOWN = 12  # a component's module names in the CSV, beyond that first … last (count)
 
 
-def text(value):
+def text(value: object) -> str:
     """A param value as one cell or label: scalars as they are, the rest as JSON."""
     if value is None:
         return ""
@@ -26,13 +30,15 @@ def text(value):
     return json.dumps(value)
 
 
-def _modules(names):
+def _modules(names: Sequence[str]) -> str:
     if len(names) <= NAMES_SHOWN:
         return " ".join(names)
     return f"{names[0]} … {names[-1]} ({len(names)})"
 
 
-def rows(sweep, lines, timings=None):
+def rows(
+    sweep: Sweep, lines: Sequence[Line], timings: Mapping[str, Line] | None = None
+) -> tuple[list[str], list[list[str]]]:
     """(header, rows) of summary.csv, for `lines` in the sweep's order."""
     timings = timings or {}
     kinds = sorted({k for ln in lines if ln.get("ok") for k in ln["messages"]["by_kind"]})
@@ -76,7 +82,7 @@ def rows(sweep, lines, timings=None):
     return header, out
 
 
-def csv_text(sweep, lines, timings=None):
+def csv_text(sweep: Sweep, lines: Sequence[Line], timings: Mapping[str, Line] | None = None) -> str:
     header, body = rows(sweep, lines, timings)
     buf = io.StringIO()
     writer = csv.writer(buf, lineterminator="\n")
@@ -85,7 +91,7 @@ def csv_text(sweep, lines, timings=None):
     return buf.getvalue()
 
 
-def group_keys(sweep):
+def group_keys(sweep: Sweep) -> list[str]:
     """The params that tell groups apart: all but the seed (when the grid has seeds), and
     where the cases are named, the name stands for the values the case sets."""
     named = sweep.case_keys[:1] == [CASE]
@@ -97,18 +103,18 @@ def group_keys(sweep):
     ]
 
 
-def means(sweep, lines):
+def means(sweep: Sweep, lines: Sequence[Line]) -> list[dict[str, Any]]:
     """[{"group": {key: value}, "jobs": n, "failed": n, figure: stats}] in the sweep's
     order, where stats is (mean, lowest, highest, how many jobs had the figure) over the
     seeds of the group, or None when no job had it."""
     keys = group_keys(sweep)
-    groups = {}
+    groups: dict[str, tuple[Params, list[Line]]] = {}
     for ln in lines:
         group = {k: ln["params"].get(k) for k in keys}
         groups.setdefault(params_key(group), (group, []))[1].append(ln)
     out = []
     for group, members in groups.values():
-        entry = {"group": group, "jobs": len(members)}
+        entry: dict[str, Any] = {"group": group, "jobs": len(members)}
         entry["failed"] = sum(not ln.get("ok") for ln in members)
         values = [scalars(ln) for ln in members]
         for fig in SCALARS:
@@ -127,12 +133,12 @@ _DIGITS = {
 }
 
 
-def number(fig, value):
+def number(fig: str, value: float) -> str:
     digits = _DIGITS.get(fig, 3)
     return f"{value:.{digits}f}"
 
 
-def stat_text(fig, stats, jobs):
+def stat_text(fig: str, stats: Stats | None, jobs: int) -> str:
     """'mean (lowest–highest)' of a group, with how many jobs had no value, or '-'."""
     if stats is None:
         return "-"
@@ -145,7 +151,7 @@ def stat_text(fig, stats, jobs):
     return shown
 
 
-def means_table(sweep, lines):
+def means_table(sweep: Sweep, lines: Sequence[Line]) -> tuple[list[str], list[list[str]], int]:
     """(header, rows, numeric columns) of the means over seeds, as text: the table the
     command prints and the report shows."""
     groups = means(sweep, lines)
@@ -165,14 +171,14 @@ def means_table(sweep, lines):
     return header, rows, len(keys)
 
 
-def failures(lines):
+def failures(lines: Sequence[Line]) -> list[tuple[str, list[Line]]]:
     """[(error, [lines it failed])], each distinct error once, in the sweep's order."""
-    by_error = {}
+    by_error: dict[str, list[Line]] = {}
     for ln in lines:
         if not ln.get("ok"):
             by_error.setdefault(ln["error"], []).append(ln)
     return list(by_error.items())
 
 
-def params_text(params):
+def params_text(params: Params) -> str:
     return ", ".join(f"{k}={text(v)}" for k, v in params.items())
