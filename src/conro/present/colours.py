@@ -30,7 +30,7 @@ PIECES = ("#3373e6", "#f28c26", "#4dbf59", "#d94d59")
 _MORE = ("#e377c2", "#bcbd22", "#7f7f7f", "#aec7e8", "#ff9896", "#c5b0d5", "#dbdb8d")
 
 
-def behaviour_colour(name):
+def behaviour_colour(name: str | None) -> str:
     """The colour of a behaviour (a user's own ones get a fixed colour from their name)."""
     if name is None:
         return NO_BEHAVIOUR
@@ -39,13 +39,13 @@ def behaviour_colour(name):
     return _MORE[sum(name.encode()) % len(_MORE)]
 
 
-def gait_colour(name):
+def gait_colour(name: str | None) -> str:
     if name is None:
         return NO_AGREEMENT
     return GAIT_COLOURS.get(name) or _MORE[sum(name.encode()) % len(_MORE)]
 
 
-def dark(colour):
+def dark(colour: str) -> bool:
     """True if black text would be hard to read on this colour."""
     r, g, b = (int(colour[k : k + 2], 16) for k in (1, 3, 5))
     return 0.299 * r + 0.587 * g + 0.114 * b < 140

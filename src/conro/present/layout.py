@@ -14,7 +14,9 @@ Pure geometry: no drawing library.  The epoch pictures (plots.py) and the HTML r
 """
 
 import math
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
+from typing import cast
 
 from .names import natural, natural_key
 
@@ -22,8 +24,15 @@ _TURN = {"f": 0, "l": 90, "r": -90}  # a male connector's direction, from the he
 KEEP = 6  # modules kept at each end of a summarised run
 LONG_RUN = 2 * KEEP + 3  # straight runs longer than this are summarised
 
+Point = tuple[float, float]
+LetterLink = tuple[str, str, str]  # (male module, male connector letter, female module)
+Edge = tuple[str, str, str]  # (my connector, other cell, other's connector)
+Adjacency = dict[str, list[Edge]]  # cell -> its edges
+Parent = dict[str, tuple[str, str, str] | None]  # cell -> (parent, parent's c, my c)
+Box = tuple[float, float, float, float]
 
-def parse_link(text):
+
+def parse_link(text: str) -> LetterLink:
     """'m1.f-m2.b' -> ('m1', 'f', 'm2'): male module, male connector, female module."""
     a, b = text.split("-")
     (ma, ca), (mb, cb) = a.split("."), b.split(".")
@@ -34,28 +43,29 @@ def parse_link(text):
 class Piece:
     """One component as drawn: cells (module name or a summary's key) with poses."""
 
-    modules: list  # the component's module names, in natural order
-    pos: dict = field(default_factory=dict)  # cell -> (x, y)
-    heading: dict = field(default_factory=dict)  # cell -> degrees (0: facing right)
-    links: list = field(default_factory=list)  # (cell, cell, kind): axial, lateral, ring
-    hidden: dict = field(default_factory=dict)  # summary cell -> the module names in it
+    modules: list[str]  # the component's module names, in natural order
+    pos: dict[str, Point] = field(default_factory=dict)  # cell -> (x, y)
+    heading: dict[str, float] = field(default_factory=dict)  # cell -> degrees (0: right)
+    # (cell, cell, kind): axial, lateral, ring
+    links: list[tuple[str, str, str]] = field(default_factory=list)
+    hidden: dict[str, list[str]] = field(default_factory=dict)  # summary cell -> its modules
     ring: bool = False
     forward: float | None = None  # degrees, or None where there is no one forward
-    box: tuple = (0.0, 0.0, 0.0, 0.0)  # x0, y0, x1, y1 of the cells' centres
+    box: Box = (0.0, 0.0, 0.0, 0.0)  # x0, y0, x1, y1 of the cells' centres
 
-    def shift(self, dx, dy):
+    def shift(self, dx: float, dy: float) -> None:
         self.pos = {k: (x + dx, y + dy) for k, (x, y) in self.pos.items()}
         x0, y0, x1, y1 = self.box
         self.box = (x0 + dx, y0 + dy, x1 + dx, y1 + dy)
 
 
-def _unit(deg):
+def _unit(deg: float) -> Point:
     r = math.radians(deg)
     return math.cos(r), math.sin(r)
 
 
-def _adjacency(modules, links):
-    at = {m: [] for m in modules}  # module -> [(my connector, other, other's connector)]
+def _adjacency(modules: Iterable[str], links: Iterable[LetterLink]) -> Adjacency:
+    at: Adjacency = {m: [] for m in modules}  # module -> [(my c, other, other's c)]
     for male, c, female in links:
         if male in at and female in at:
             at[male].append((c, female, "b"))
@@ -65,12 +75,14 @@ def _adjacency(modules, links):
     return at
 
 
-def _components(modules, at):
-    seen, out = set(), []
+def _components(modules: Iterable[str], at: Adjacency) -> list[list[str]]:
+    seen: set[str] = set()
+    out = []
     for start in natural(modules):
         if start in seen:
             continue
-        comp, stack = [], [start]
+        comp: list[str] = []
+        stack = [start]
         seen.add(start)
         while stack:
             m = stack.pop()
@@ -83,7 +95,7 @@ def _components(modules, at):
     return out
 
 
-def _root(comp, at):
+def _root(comp: Sequence[str], at: Adjacency) -> str:
     """A module whose back connector is free (the head of a chain), else the first."""
     for m in comp:
         if all(c != "b" for c, _o, _oc in at[m]):
@@ -91,19 +103,22 @@ def _root(comp, at):
     return comp[0]
 
 
-def _tree(comp, at, root):
+def _tree(
+    comp: Sequence[str], at: Adjacency, root: str
+) -> tuple[Parent, list[str], list[tuple[str, str, str, str]]]:
     """Breadth-first spanning tree from root: ({module: (parent, parent's connector, my
     connector)}, the modules in order, the links outside the tree (module, c, other, oc))."""
-    parent = {root: None}
+    parent: Parent = {root: None}
     order = [root]
-    used = set()
+    used: set[frozenset[tuple[str, str]]] = set()
     for m in order:
         for c, other, oc in at[m]:
             if other not in parent:
                 parent[other] = (m, c, oc)
                 order.append(other)
                 used.add(frozenset(((m, c), (other, oc))))
-    closing, seen = [], set(used)
+    closing: list[tuple[str, str, str, str]] = []
+    seen = set(used)
     for m in order:
         for c, other, oc in at[m]:
             key = frozenset(((m, c), (other, oc)))
@@ -113,7 +128,7 @@ def _tree(comp, at, root):
     return parent, order, closing
 
 
-def _place_child(x, y, h, c, oc):
+def _place_child(x: float, y: float, h: float, c: str, oc: str) -> tuple[float, float, float]:
     """Pose of a module linked to connector c of a module at (x, y) facing h."""
     if c == "b":  # the other holds us by its connector oc: it sits behind us
         dx, dy = _unit(h + 180)
@@ -123,26 +138,33 @@ def _place_child(x, y, h, c, oc):
     return x + dx, y + dy, hh
 
 
-def _grid(piece, order, parent, root, start=(0.0, 0.0, 0.0)):
+def _grid(
+    piece: Piece,
+    order: Iterable[str],
+    parent: Parent,
+    root: str,
+    start: tuple[float, float, float] = (0.0, 0.0, 0.0),
+) -> None:
     piece.pos[root] = start[:2]
     piece.heading[root] = start[2]
     for m in order:
         if m == root or m in piece.pos:
             continue
-        p, pc, c = parent[m]  # m hangs from connector pc of p by its own connector c
+        # m hangs from connector pc of p by its own connector c (only the root has no parent)
+        p, pc, c = cast(tuple[str, str, str], parent[m])
         x, y = piece.pos[p]
         nx, ny, nh = _place_child(x, y, piece.heading[p], pc, c)
         piece.pos[m] = (nx, ny)
         piece.heading[m] = nh
 
 
-def _cycle(parent, a, b):
+def _cycle(parent: Parent, a: str, b: str) -> list[str]:
     """Modules on the tree path from a to b (the loop the link a-b closes), in order."""
 
-    def up(m):
+    def up(m: str) -> list[str]:
         path = [m]
-        while parent[m] is not None:
-            m = parent[m][0]
+        while (above := parent[m]) is not None:
+            m = above[0]
             path.append(m)
         return path
 
@@ -151,29 +173,30 @@ def _cycle(parent, a, b):
     return pa[: pa.index(common) + 1] + pb[: pb.index(common)][::-1]
 
 
-def _ring(piece, comp, at, cycle):
+def _ring(piece: Piece, comp: Sequence[str], at: Adjacency, cycle: list[str]) -> list[str]:
     """The loop's modules on a circle, in the direction their links run (b to male)."""
     on = set(cycle)
     # order the cycle so that each module's back connector faces its predecessor
-    succ = {}
+    succ: dict[str, tuple[str, str]] = {}
     for m in cycle:
         for c, other, _oc in at[m]:
             if c != "b" and other in on:
                 succ[m] = (other, c)
     start = min(cycle, key=natural_key)
-    ordered, m = [], start
+    ordered: list[str] = []
+    m = start
     while m not in ordered:
         ordered.append(m)
-        m = succ[m][0] if m in succ else None
-        if m is None:
+        if m not in succ:
             break
+        m = succ[m][0]
     if len(ordered) != len(cycle):  # not a directed loop (cannot happen): keep tree order
         ordered = cycle
     n = len(ordered)
     turns = sum(_TURN[succ[m][1]] for m in ordered if m in succ)
     sense = -1 if turns < 0 else 1  # a loop turning right runs clockwise
     radius = max(0.75, n / (2 * math.pi))
-    radial = {}
+    radial: dict[str, float] = {}
     for k, m in enumerate(ordered):
         angle = 90 + sense * 360 * k / n  # the first module at the top, then round
         x, y = _unit(angle)
@@ -183,7 +206,7 @@ def _ring(piece, comp, at, cycle):
         piece.heading[m] = (angle + sense * 90 - _TURN[c]) % 360
         radial[m] = angle
     # what hangs from the ring points outwards, each branch a straight continuation
-    frontier = []
+    frontier: list[str] = []
     for m in ordered:
         branches = [(c, o, oc) for c, o, oc in at[m] if o not in on]
         for k, (_c, o, oc) in enumerate(branches):
@@ -211,23 +234,23 @@ def _ring(piece, comp, at, cycle):
     return ordered
 
 
-def _forward(comp, at, heading, root):
+def _forward(comp: Sequence[str], at: Adjacency, heading: dict[str, float], root: str) -> float:
     """Where the component's front connectors face: its spine's, else its chain's."""
     spine = [m for m in comp if {"l", "r"} <= {c for c, _o, _oc in at[m]}]
     return heading[spine[0] if spine else root]
 
 
-def _rotate(piece, deg):
+def _rotate(piece: Piece, deg: float) -> None:
     r = math.radians(deg)
     cos, sin = round(math.cos(r), 12), round(math.sin(r), 12)
     piece.pos = {k: (x * cos - y * sin, x * sin + y * cos) for k, (x, y) in piece.pos.items()}
     piece.heading = {k: (h + deg) % 360 for k, h in piece.heading.items()}
 
 
-def _runs(comp, at):
+def _runs(comp: Sequence[str], at: Adjacency) -> list[list[str]]:
     """Maximal straight runs (each inner module linked by b and f only), long ones only."""
     straight = {m for m in comp if sorted(c for c, _o, _oc in at[m]) == ["b", "f"]}
-    nxt = {}
+    nxt: dict[str, str] = {}
     for m in comp:
         for c, o, oc in at[m]:
             if c == "f" and oc == "b":
@@ -244,9 +267,9 @@ def _runs(comp, at):
     return runs
 
 
-def _summarise(comp, at):
+def _summarise(comp: list[str], at: Adjacency) -> tuple[list[str], dict[str, list[str]]]:
     """Replace the middle of every long straight run by one summary cell."""
-    hidden = {}
+    hidden: dict[str, list[str]] = {}
     for run in _runs(comp, at):
         middle = run[KEEP:-KEEP]
         key = f"…{len(middle)}…{middle[0]}"
@@ -264,12 +287,12 @@ def _summarise(comp, at):
     return comp, hidden
 
 
-def _piece(comp, at):
+def _piece(comp: list[str], at: Adjacency) -> Piece:
     cells, hidden = _summarise(comp, at)
     piece = Piece(modules=comp, hidden=hidden)
     root = _root(cells, at)
     parent, order, closing = _tree(cells, at, root)
-    done = set()
+    done: set[frozenset[str]] = set()
     if closing:
         m, c, other, oc = closing[0]
         cycle = _ring(piece, cells, at, _cycle(parent, m, other))
@@ -296,7 +319,14 @@ def _piece(comp, at):
     return piece
 
 
-def layout(modules, links, aspect=1.6, gap=(1.2, 0.5), label_height=0.9, label_width=None):
+def layout(
+    modules: Sequence[str],
+    links: Iterable[str | tuple[str, int | str, str]],
+    aspect: float = 1.6,
+    gap: tuple[float, float] = (1.2, 0.5),
+    label_height: float = 0.9,
+    label_width: Callable[[Piece], float] | None = None,
+) -> list[Piece]:
     """The pieces of a robot (modules; links as text or (male, c, female)), each placed.
 
     Pieces are packed left to right in rows about `aspect` times wider than tall, in the
@@ -330,9 +360,12 @@ def layout(modules, links, aspect=1.6, gap=(1.2, 0.5), label_height=0.9, label_w
     return pieces
 
 
-def _pack(widths, heights, row_width, gap):
+def _pack(
+    widths: Sequence[float], heights: Sequence[float], row_width: float, gap: tuple[float, float]
+) -> tuple[list[Point], Point]:
     """Top-left corners of slots filled left to right in rows; and (width, height) in all."""
-    corners, x, y, row_h, right = [], 0.0, 0.0, 0.0, 0.0
+    corners: list[Point] = []
+    x, y, row_h, right = 0.0, 0.0, 0.0, 0.0
     for w, h in zip(widths, heights, strict=True):
         if x > 0 and x + w > row_width + 1e-9:
             x, y, row_h = 0.0, y - row_h - gap[1], 0.0
@@ -343,11 +376,11 @@ def _pack(widths, heights, row_width, gap):
     return corners, (right, -y + row_h)
 
 
-def _ratio(packed):
+def _ratio(packed: tuple[list[Point], Point]) -> float:
     width, height = packed[1]
     return width / height
 
 
-def _letters(link):
+def _letters(link: tuple[str, int | str, str]) -> LetterLink:
     male, c, female = link
     return (male, "blrf"[c] if isinstance(c, int) else c, female)

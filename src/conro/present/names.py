@@ -1,20 +1,21 @@
 """Module names as a person reads them: m2 before m10, long lists shortened."""
 
 import re
+from collections.abc import Iterable
 
 _DIGITS = re.compile(r"(\d+)")
 
 
-def natural_key(name):
+def natural_key(name: str) -> list[int | str]:
     """Sort key that orders the numbers inside names by value: m1, m2, ..., m10."""
     return [int(part) if part.isdigit() else part for part in _DIGITS.split(name)]
 
 
-def natural(names):
+def natural(names: Iterable[str]) -> list[str]:
     return sorted(names, key=natural_key)
 
 
-def module_list(names, most=8):
+def module_list(names: Iterable[str], most: int = 8) -> str:
     """'m1 m2 m3', or 'm1 … m10 (10)' when there are more than `most` names."""
     names = natural(names)
     if len(names) <= most:

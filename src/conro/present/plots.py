@@ -10,11 +10,23 @@ label overlaps another or leaves the picture.
 """
 
 import math
+import os
 from pathlib import Path
+from types import ModuleType
+from typing import TYPE_CHECKING, Any
 
 from .colours import FAILED, behaviour_colour, dark, gait_colour
 from .names import module_list
-from .scene import scene
+from .scene import Scene, scene
+
+if TYPE_CHECKING:
+    from matplotlib.artist import Artist
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
+    from matplotlib.text import Text
+
+    from ..scenario import Result
+
 
 UNIT = 42.0  # points per grid unit (one module)
 MIN_UNIT = 16.0  # smaller than this, module names are left out
@@ -24,7 +36,7 @@ CAPTION_PT = 8.0
 _BODY = ((-0.30, -0.20), (0.14, -0.20), (0.30, 0.0), (0.14, 0.20), (-0.30, 0.20))
 
 
-def _plt():
+def _plt() -> ModuleType:
     import matplotlib
 
     matplotlib.use("Agg")
@@ -33,18 +45,19 @@ def _plt():
     return plt
 
 
-def _dict(result):
+def _dict(result: "Result | dict[str, Any]") -> dict[str, Any]:
     return result if isinstance(result, dict) else result.to_dict()
 
 
-def _outline(x, y, heading):
+def _outline(x: float, y: float, heading: float) -> list[tuple[float, float]]:
     r = math.radians(heading)
     c, s = math.cos(r), math.sin(r)
     return [(x + px * c - py * s, y + px * s + py * c) for px, py in _BODY]
 
 
-def _extent(sc, unit):
-    xs, ys = [], []
+def _extent(sc: Scene, unit: float) -> tuple[float, float, float, float]:
+    xs: list[float] = []
+    ys: list[float] = []
     for piece, text in zip(sc.pieces, sc.captions, strict=True):
         x0, y0, x1, y1 = piece.box
         half = max(x1 - x0 + 1.0, len(text) * 0.62 * CAPTION_PT / unit + 0.3) / 2
@@ -54,7 +67,7 @@ def _extent(sc, unit):
     return min(xs), max(xs), min(ys), max(ys)
 
 
-def epoch_figure(result, n):
+def epoch_figure(result: "Result | dict[str, Any]", n: int) -> "Figure":
     """The figure of epoch n (1-based) of a result (a Result or its dict)."""
     from matplotlib.lines import Line2D
     from matplotlib.patches import Patch, Polygon, Rectangle
@@ -75,7 +88,7 @@ def epoch_figure(result, n):
         {sc.behaviour.get(m) for p in sc.pieces for m in p.modules if m not in sc.failed},
         key=lambda b: (b is None, b or ""),
     )
-    handles = [
+    handles: list[Artist] = [
         Patch(facecolor=behaviour_colour(b), edgecolor="black", label=b or "no behaviour")
         for b in used
     ]
@@ -160,10 +173,10 @@ def epoch_figure(result, n):
     return fig
 
 
-def _fit_names(fig, ax, heading):
+def _fit_names(fig: "Figure", ax: "Axes", heading: dict[str, float]) -> None:
     """Shrink a module's name until it fits inside the module (long names, small scale)."""
-    renderer = fig.canvas.get_renderer()
-    bodies = {p.get_gid()[7:]: p for p in ax.patches if (p.get_gid() or "").startswith("module:")}
+    renderer = fig.canvas.get_renderer()  # type: ignore[attr-defined]  # the Agg canvas has it
+    bodies = {gid[7:]: p for p in ax.patches if (gid := p.get_gid() or "").startswith("module:")}
     for text in ax.texts:
         gid = text.get_gid() or ""
         body = bodies.get(gid[5:]) if gid.startswith("name:") else None
@@ -172,11 +185,11 @@ def _fit_names(fig, ax, heading):
         room = body.get_window_extent(renderer)
         r = math.radians(heading[gid[5:]])
         across = room.width * (0.62 if abs(math.cos(r)) > 0.7 else 0.82)  # the point is not room
-        while text.get_window_extent(renderer).width > across and text.get_fontsize() > 3.5:
-            text.set_fontsize(text.get_fontsize() * 0.92)
+        while text.get_window_extent(renderer).width > across and float(text.get_fontsize()) > 3.5:
+            text.set_fontsize(float(text.get_fontsize()) * 0.92)
 
 
-def draw_epochs(result, outdir):
+def draw_epochs(result: "Result | dict[str, Any]", outdir: str | os.PathLike[str]) -> list[Path]:
     """epoch-N.png for every epoch; returns the paths written."""
     plt = _plt()
     outdir = Path(outdir)
@@ -191,14 +204,15 @@ def draw_epochs(result, outdir):
     return paths
 
 
-def timeline_figure(result):
+def timeline_figure(result: "Result | dict[str, Any]") -> "Figure":
     """One bar per component and epoch, coloured by gait; a bar's label only where it fits."""
     from matplotlib.lines import Line2D
     from matplotlib.patches import Patch
 
     plt = _plt()
     data = _dict(result)
-    rows, gaits = {}, []
+    rows: dict[str, int] = {}
+    gaits: list[str | None] = []
     for epoch in data["epochs"]:
         for comp in epoch["components"]:
             rows.setdefault(module_list(comp["modules"], most=6), len(rows))
@@ -206,7 +220,7 @@ def timeline_figure(result):
                 gaits.append(comp["gait"])
     fig_h = 1.3 + 0.32 * len(rows) + 0.3 * math.ceil(len(gaits) / 4)
     fig, ax = plt.subplots(figsize=(9, fig_h))
-    labels = []
+    labels: list[tuple[Text, str, float]] = []
     for epoch in data["epochs"]:
         width = epoch["end"] - epoch["start"]
         for comp in epoch["components"]:
@@ -237,7 +251,7 @@ def timeline_figure(result):
     ax.set_xlabel("simulated time (s)")
     ax.set_title(f"{data['scenario']}: epochs and the gait of each component", fontsize=9)
     ax.invert_yaxis()
-    handles = [
+    handles: list[Artist] = [
         Patch(facecolor=gait_colour(g), edgecolor="black", label=g or "no agreement") for g in gaits
     ]
     handles.append(Line2D([], [], ls=":", color="black", label="converged"))
@@ -248,16 +262,16 @@ def timeline_figure(result):
     fig.tight_layout(rect=(0, 0.3 * math.ceil(len(handles) / 5) / fig_h, 1, 1))
     # a bar too narrow for its label gets the gait alone, or nothing (the colour says it)
     renderer = fig.canvas.get_renderer()
-    for text, short, width in labels:
+    for label, short, width in labels:
         room = abs(ax.transData.transform((width, 0))[0] - ax.transData.transform((0, 0))[0])
-        if text.get_window_extent(renderer).width > room - 4:
-            text.set_text(short)
-            if text.get_window_extent(renderer).width > room - 4:
-                text.remove()
+        if label.get_window_extent(renderer).width > room - 4:
+            label.set_text(short)
+            if label.get_window_extent(renderer).width > room - 4:
+                label.remove()
     return fig
 
 
-def draw_timeline(result, path):
+def draw_timeline(result: "Result | dict[str, Any]", path: str | os.PathLike[str]) -> Path:
     plt = _plt()
     fig = timeline_figure(result)
     fig.savefig(path, dpi=100)
@@ -265,7 +279,7 @@ def draw_timeline(result, path):
     return Path(path)
 
 
-def draw_paths(result, path):
+def draw_paths(result: "Result | dict[str, Any]", path: str | os.PathLike[str]) -> Path:
     """Top view of every component's centre-of-mass path, epoch by epoch (physics runs)."""
     plt = _plt()
     fig, ax = plt.subplots(figsize=(7, 4.5))

@@ -14,8 +14,11 @@ a module to the one at the other end of its link.
 import base64
 import html
 import json
+import os
+from collections.abc import Iterable, Sequence
 from importlib import resources
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 from .colours import (
     BEHAVIOUR_COLOURS,
@@ -25,15 +28,20 @@ from .colours import (
     NO_BEHAVIOUR,
     PIECES,
 )
-from .layout import parse_link
+from .layout import Piece, parse_link
 from .names import module_list, natural
 from .scene import scene
 from .words import expectation, plans
 
+if TYPE_CHECKING:
+    from ..scenario import Result
+
+Record = dict[str, Any]  # one trace record, as --trace writes it
+
 MAX_MESSAGES = 20000  # frames drawn in the replay; past that the page says how many more
 
 
-def _pieces(epoch):
+def _pieces(epoch: dict[str, Any]) -> tuple[list[dict[str, Any]], list[str]]:
     sc = scene(epoch)
     out = []
     for piece, text in zip(sc.pieces, sc.captions, strict=True):
@@ -54,15 +62,17 @@ def _pieces(epoch):
     return out, natural(sc.failed)
 
 
-def _id(piece, cell):
+def _id(piece: Piece, cell: str) -> str:
     hidden = piece.hidden.get(cell)
     return hidden[0] if hidden else cell
 
 
-def _states(data, trace, behaviours):
+def _states(
+    data: dict[str, Any], trace: Iterable[Record], behaviours: Sequence[str]
+) -> dict[str, list[list[Any]]]:
     """{module: [[t, what], ...]}: what a module does from t on (a behaviour's name, null
     while it agrees, "failed", "gone")."""
-    states = {}
+    states: dict[str, list[list[Any]]] = {}
     for r in trace:
         m, ev = r["m"], r["ev"]
         if ev == "boot":
@@ -75,7 +85,7 @@ def _states(data, trace, behaviours):
             states.setdefault(r["arg"], []).append([r["t"], what])
     # after a change, the modules of a component that changed agree again: nothing shown
     # until each starts its new behaviour
-    before = {}
+    before: dict[str, tuple[str, ...]] = {}
     for epoch in data["epochs"]:
         comp_of = {m: tuple(c["modules"]) for c in epoch["components"] for m in c["modules"]}
         for m, comp in comp_of.items():
@@ -87,9 +97,9 @@ def _states(data, trace, behaviours):
     return states
 
 
-def _messages(data, trace):
+def _messages(data: dict[str, Any], trace: Iterable[Record]) -> tuple[list[list[Any]], int]:
     """[[t, from, to], ...] of every frame sent, at most MAX_MESSAGES; and how many more."""
-    ends = []
+    ends: list[tuple[float, dict[tuple[str, str], str]]] = []
     for epoch in data["epochs"]:
         peer = {}
         for link in epoch["links"]:
@@ -97,7 +107,8 @@ def _messages(data, trace):
             peer[(male, c)] = female
             peer[(female, "b")] = male
         ends.append((epoch["end"], peer))
-    out, more, k = [], 0, 0
+    out: list[list[Any]] = []
+    more, k = 0, 0
     for r in trace:
         if r["ev"] != "frame_sent":
             continue
@@ -113,11 +124,11 @@ def _messages(data, trace):
     return out, more
 
 
-def _summary(data):
+def _summary(data: dict[str, Any]) -> list[dict[str, Any]]:
     rows = []
     for n, epoch in enumerate(data["epochs"], start=1):
         for comp in epoch["components"]:
-            row = {
+            row: dict[str, Any] = {
                 "epoch": n,
                 "span": f"{epoch['start']:g}–{epoch['end']:g}",
                 "modules": module_list(comp["modules"]),
@@ -134,7 +145,13 @@ def _summary(data):
     return rows
 
 
-def build(data, trace, behaviours, source="", video=None):
+def build(
+    data: dict[str, Any],
+    trace: Iterable[Record],
+    behaviours: Sequence[str],
+    source: str = "",
+    video: str | os.PathLike[str] | None = None,
+) -> dict[str, Any]:
     """The page's JSON: data is the result file's dict, trace the trace's records (dicts),
     behaviours the behaviour names by index (the rule table's), video a file or None."""
     trace = list(trace)
@@ -160,7 +177,7 @@ def build(data, trace, behaviours, source="", video=None):
             }
         )
     messages, more = _messages(data, trace)
-    page = {
+    page: dict[str, Any] = {
         "scenario": data["scenario"],
         "seed": data["seed"],
         "until": data["until"],
@@ -195,11 +212,11 @@ def build(data, trace, behaviours, source="", video=None):
     return page
 
 
-def _asset(name):
+def _asset(name: str) -> str:
     return resources.files("conro.present").joinpath("assets", name).read_text("utf-8")
 
 
-def render(page):
+def render(page: dict[str, Any]) -> str:
     """The HTML text of a page built by build()."""
     blob = json.dumps(page, separators=(",", ":")).replace("</", "<\\/")
     return (
@@ -211,7 +228,7 @@ def render(page):
     )
 
 
-def report(result, video=None):
+def report(result: "Result", video: str | os.PathLike[str] | None = None) -> str:
     """The HTML of a run's report, from a scenario Result (run with trace=True for the
     messages; without, the replay has no messages)."""
     loaded = result.loaded

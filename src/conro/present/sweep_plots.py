@@ -9,38 +9,50 @@ on a log axis when it spans a hundredfold or more; other text values are categor
 """
 
 import io
+import os
 import re
+from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.figure import Figure  # noqa: E402
 
 from conro.sweep.figures import UNITS, scalars  # noqa: E402
+from conro.sweep.load import Sweep  # noqa: E402
+from conro.sweep.schema import Line, Params  # noqa: E402
 from conro.sweep.store import write_atomic  # noqa: E402
 from conro.sweep.summary import SEED, group_keys, text  # noqa: E402
 
 _SIZED = re.compile(r"([a-z]+):([0-9]+)(?::[0-9]+)?")
 
+# (x positions, tick labels or None, axis label suffix, log?)
+Axis = tuple[Sequence[float], list[str] | None, str, bool]
+Ticks = tuple[list[str] | None, Sequence[float], str, bool]  # the same, ticks first
+Series = dict[str | None, list[tuple[float, dict[str, Any]]]]  # label -> [(x, figures)]
 
-def _axis(values):
+
+def _axis(values: Sequence[Any]) -> Axis:
     """(x positions, tick labels or None, axis label suffix, log?) for a key's values."""
     if all(isinstance(v, int | float) and not isinstance(v, bool) for v in values):
         xs = [float(v) for v in values]
         return xs, None, "", _wide(xs)
     shapes = [_SIZED.fullmatch(v) if isinstance(v, str) else None for v in values]
-    if all(shapes) and len({m.group(1) for m in shapes}) == 1:
-        xs = [float(m.group(2)) for m in shapes]
-        return xs, None, f" (modules of {shapes[0].group(1)}:N)", _wide(xs)
+    found = [m for m in shapes if m is not None]
+    if len(found) == len(shapes) and len({m.group(1) for m in found}) == 1:
+        xs = [float(m.group(2)) for m in found]
+        return xs, None, f" (modules of {found[0].group(1)}:N)", _wide(xs)
     return list(range(len(values))), [text(v) for v in values], "", False
 
 
-def _wide(xs):
+def _wide(xs: Sequence[float]) -> bool:
     return min(xs) > 0 and max(xs) >= 100 * min(xs)
 
 
-def _series_label(group, key):
+def _series_label(group: Params, key: str) -> str | None:
     others = {k: v for k, v in group.items() if k != key}
     if not others:
         return None
@@ -49,7 +61,7 @@ def _series_label(group, key):
     return ", ".join(f"{k}={text(v)}" for k, v in others.items())
 
 
-def _save(fig, path):
+def _save(fig: Figure, path: Path) -> None:
     png = io.BytesIO()
     try:
         fig.savefig(png, format="png", dpi=110)
@@ -58,17 +70,17 @@ def _save(fig, path):
     write_atomic(path, png.getvalue())
 
 
-def x_keys(sweep, lines):
+def x_keys(sweep: Sweep, lines: Sequence[Line]) -> list[str]:
     """The grid keys (not the seed) that take more than one value; the case keys if none."""
 
-    def varies(k):
+    def varies(k: str) -> bool:
         return len({text(ln["params"].get(k)) for ln in lines}) > 1
 
     keys = [k for k in sweep.grid_keys if k != SEED and varies(k)]
     return keys or [k for k in sweep.case_keys if varies(k)]
 
 
-def draw(folder, sweep, lines):
+def draw(folder: str | os.PathLike[str], sweep: Sweep, lines: Sequence[Line]) -> list[Path]:
     """Write folder/FIGURE-vs-KEY.png for every figure that varies; returns the paths."""
     folder = Path(folder)
     along = x_keys(sweep, lines)
@@ -85,7 +97,7 @@ def draw(folder, sweep, lines):
         raw = {text(ln["params"].get(key)): ln["params"].get(key) for ln in lines}
         xs, ticks, suffix, log = _axis([raw[o] for o in order])
         where = dict(zip(order, xs, strict=True))
-        series = {}  # label -> {x: [values of the seeds]}
+        series: Series = {}  # label -> [(x, the figures of one job)]
         for ln, v in zip(lines, values, strict=True):
             group = {k: ln["params"].get(k) for k in others}
             label = _series_label(group, key)
@@ -97,13 +109,15 @@ def draw(folder, sweep, lines):
     return paths
 
 
-def _one(folder, sweep, key, fig_name, series, axis, failed):
+def _one(
+    folder: Path, sweep: Sweep, key: str, fig_name: str, series: Series, axis: Ticks, failed: int
+) -> Path:
     ticks, xs, suffix, log = axis
     fig, ax = plt.subplots(figsize=(7, 4.2))
     missing = sum(v[fig_name] is None for points in series.values() for _, v in points) - failed
     for i, (label, points) in enumerate(series.items()):
         colour = f"C{i % 10}"
-        by_x = {}
+        by_x: dict[float, list[float]] = {}
         for x, v in points:
             if v[fig_name] is not None:
                 by_x.setdefault(x, []).append(v[fig_name])

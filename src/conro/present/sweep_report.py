@@ -8,9 +8,13 @@ error, every job's row of summary.csv, and the sweep file.  The style is the run
 
 import base64
 import html
+from collections.abc import Sequence
 from importlib import resources
+from pathlib import Path
 
 from conro import __version__
+from conro.sweep.load import Sweep
+from conro.sweep.schema import Line
 from conro.sweep.summary import failures, means_table, params_text, rows
 
 _PAGE = """<!DOCTYPE html>
@@ -41,8 +45,10 @@ _PAGE = """<!DOCTYPE html>
 """
 
 
-def _table(header, body, first_number=None):
-    def cell(tag, k, value):
+def _table(
+    header: Sequence[str], body: Sequence[Sequence[str]], first_number: int | None = None
+) -> str:
+    def cell(tag: str, k: int, value: str) -> str:
         num = first_number is not None and k >= first_number
         attr = ' class="num"' if num else ""
         return f"<{tag}{attr}>{html.escape(value)}</{tag}>"
@@ -52,14 +58,20 @@ def _table(header, body, first_number=None):
     return f"<table><thead><tr>{head}</tr></thead><tbody>{''.join(trs)}</tbody></table>"
 
 
-def _figure(path):
+def _figure(path: Path) -> str:
     data = base64.b64encode(path.read_bytes()).decode()
     name = html.escape(path.stem)
     img = f'<img src="data:image/png;base64,{data}" alt="{name}">'
     return f"<figure>{img}<figcaption>{name}</figcaption></figure>"
 
 
-def page(sweep, lines, timings, plots, source):
+def page(
+    sweep: Sweep,
+    lines: Sequence[Line],
+    timings: dict[str, Line],
+    plots: Sequence[Path],
+    source: str,
+) -> str:
     """The HTML text: `lines` in the sweep's order, `plots` the PNG paths drawn, `source`
     the sweep file's text."""
     header, body, first_number = means_table(sweep, lines)

@@ -1,30 +1,33 @@
 """A run told in words: expectations and what was found instead, the steps of a plan."""
 
 import re
+from collections.abc import Iterable
+from typing import Any
 
 from .names import module_list, natural
 
 _NUMBERED = re.compile(r"(\D*)(\d+)")
 
 
-def modules(names, most=12):
+def modules(names: Iterable[str], most: int = 12) -> str:
     """'m1–m7' for a run of numbers, else the names: 'L1 R1 s1', or 'm1 … m40 (40)'."""
     names = natural(names)
     parts = [_NUMBERED.fullmatch(n) for n in names]
-    if len(names) >= 3 and all(parts) and len({p.group(1) for p in parts}) == 1:
-        numbers = [int(p.group(2)) for p in parts]
+    matched = [p for p in parts if p is not None]
+    if len(names) >= 3 and len(matched) == len(parts) and len({p.group(1) for p in matched}) == 1:
+        numbers = [int(p.group(2)) for p in matched]
         if numbers == list(range(numbers[0], numbers[0] + len(numbers))):
             return f"{names[0]}–{names[-1]}"
     return module_list(names, most)
 
 
-def _doing(gait, task):
+def _doing(gait: str | None, task: str | None) -> str:
     if gait is None:
         return "not agreed on anything" if task is None else f"still agreeing on {task}"
     return gait if task in (None, "move") else f"{task} ({gait})"
 
 
-def expectation(check):
+def expectation(check: dict[str, Any]) -> str:
     """'expected m1–m7 to be one component doing butterfly at 35 s; found m1–m4
     (caterpillar) and m5–m7 (hold)'."""
     want = []
@@ -56,9 +59,9 @@ def expectation(check):
 _STEP = {"dock": "docks", "undock": "undocks"}
 
 
-def plans(trace):
+def plans(trace: Iterable[dict[str, Any]]) -> list[str]:
     """One line per plan in a trace (dicts as in --trace): given, each step, the end."""
-    out = []
+    out: list[dict[str, Any]] = []
     for r in trace:
         ev = r["ev"]
         if ev == "plan":
