@@ -9,9 +9,11 @@ report.html, the page to open first (the physics run's, with its video and repla
 simulator's when physics is skipped or cannot run here).
 """
 
+import argparse
 from importlib import resources
 from importlib.util import find_spec
 from pathlib import Path
+from typing import Any
 
 from rich.console import Console
 
@@ -19,12 +21,12 @@ from conro.cli.errors import UsageError
 from conro.cli.files import save_atomic, write_atomic
 from conro.cli.progress import progress_bar
 from conro.cli.run import summary
-from conro.scenario import run_scenario
+from conro.scenario import Result, run_scenario
 
 STILL = 30.0  # a moment when the two halves do the butterfly stroke apart
 
 
-def scenario_text():
+def scenario_text() -> str:
     return (
         resources.files("conro.data")
         .joinpath("scenarios/quadruped-split.yaml")
@@ -32,7 +34,7 @@ def scenario_text():
     )
 
 
-def run(args):
+def run(args: argparse.Namespace) -> int:
     from conro.present.plots import draw_epochs, draw_timeline
     from conro.present.report import report
 
@@ -64,7 +66,7 @@ def run(args):
     return 0 if ok else 1
 
 
-def physics(outdir, console):
+def physics(outdir: Path, console: Console) -> tuple[Result | None, Path | None, list[str]]:
     """The same scenario on the MuJoCo backend, rendered to a video if this machine can;
     returns (result, video or None, files written), or (None, None, []) without MuJoCo."""
     if find_spec("mujoco") is None:  # the physics extra is not installed
@@ -75,7 +77,7 @@ def physics(outdir, console):
     from conro.present.plots import draw_paths
 
     console.print("the same in MuJoCo physics, rendered offscreen:")
-    video = outdir / "quadruped-split.mp4"
+    video: Path | None = outdir / "quadruped-split.mp4"
     try:
         with progress_bar(console, "physics") as bar:
             result = run_scenario(
@@ -98,7 +100,7 @@ def physics(outdir, console):
     return result, video, written
 
 
-def _still(picture, path):
+def _still(picture: Any, path: Path) -> None:
     import imageio.v2 as imageio
 
     imageio.imwrite(path, picture, format="PNG")

@@ -9,6 +9,6 @@ class UsageError(Exception):
     """Bad input found by a command itself (not by argparse)."""
 
 
-def report(message):
+def report(message: str) -> int:
     print(f"conro: error: {message}", file=sys.stderr)
     return EXIT_BAD_INPUT

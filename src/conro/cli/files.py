@@ -3,27 +3,28 @@ the usual umask; a temporary file alone would be 0600)."""
 
 import os
 import tempfile
+from collections.abc import Callable
 from pathlib import Path
 
 
-def _mode():
+def _mode() -> int:
     mask = os.umask(0)
     os.umask(mask)
     return 0o666 & ~mask
 
 
-def write_atomic(path, text):
+def write_atomic(path: str | os.PathLike[str], text: str) -> None:
     """Write text to path through a temporary file, so that no half file is ever left."""
     save_atomic(path, lambda tmp: tmp.write_text(text, encoding="utf-8"))
 
 
-def save_atomic(path, draw):
+def save_atomic(path: str | os.PathLike[str], draw: Callable[[Path], object]) -> None:
     """Let draw(tmp) write a file beside `path` (a picture, a text), then put it in place."""
     path = Path(path)
     where = path.parent if str(path.parent) else "."
-    fd, tmp = tempfile.mkstemp(dir=where, prefix=".conro-", suffix=path.suffix)
+    fd, name = tempfile.mkstemp(dir=where, prefix=".conro-", suffix=path.suffix)
     os.close(fd)
-    tmp = Path(tmp)
+    tmp = Path(name)
     try:
         draw(tmp)
         os.chmod(tmp, _mode())

@@ -8,6 +8,7 @@ MuJoCo or matplotlib.
 
 import argparse
 import importlib
+from collections.abc import Callable, Sequence
 
 from conro import __version__
 from conro.cli.errors import UsageError, report
@@ -26,12 +27,12 @@ conro[plots] (PNG pictures), conro[ray] (sweeps on a Ray cluster).
 """
 
 
-def _command(name):
+def _command(name: str) -> Callable[[argparse.Namespace], int]:
     """run(args) of the command module `name`, imported when the command runs."""
     return lambda args: importlib.import_module(f"conro.cli.{name}").run(args)
 
 
-def _positive(value):
+def _positive(value: str) -> int:
     try:
         n = int(value)
     except ValueError:
@@ -41,7 +42,7 @@ def _positive(value):
     return n
 
 
-def build_parser():
+def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="conro",
         description="FEATURE on CONRO self-reconfigurable robots: the module controller, "
@@ -130,7 +131,7 @@ def build_parser():
     return parser
 
 
-def main(argv=None):
+def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; returns the exit code (0 ok, 2 bad input)."""
     parser = build_parser()
     try:

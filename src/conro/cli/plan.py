@@ -1,6 +1,7 @@
 """`conro plan ROBOT --to ROBOT`: the reconfiguration plan between two configurations, as
 the YAML of a scenario's `reconfigure` task (SPEC sections 6 and 8)."""
 
+import argparse
 import json
 import sys
 from pathlib import Path
@@ -9,10 +10,10 @@ import yaml
 
 from conro.cli.errors import UsageError
 from conro.cli.files import write_atomic
-from conro.model import configuration
+from conro.model import Configuration, configuration
 
 
-def robot(text, what):
+def robot(text: str, what: str) -> Configuration:
     """A shape, a {modules, links} mapping written inline (JSON or YAML), or a file of it."""
     path = Path(text)
     if not text.lstrip().startswith("{") and path.suffix in (".json", ".yaml", ".yml"):
@@ -33,7 +34,7 @@ def robot(text, what):
         raise UsageError(f"{what}: {e}") from None
 
 
-def run(args):
+def run(args: argparse.Namespace) -> int:
     from conro.physics.model import ModuleModel
     from conro.plan import PlanError, plan
     from conro.plan.emit import plan_yaml

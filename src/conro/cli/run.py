@@ -4,7 +4,9 @@ Bad input (the scenario, its rules, the options) is refused before anything runs
 written: one message, exit 2.  `--check` exits 1 when an expect entry does not hold.
 """
 
+import argparse
 from pathlib import Path
+from typing import TYPE_CHECKING, cast
 
 from rich import box
 from rich.console import Console
@@ -19,12 +21,15 @@ from conro.physics import VIDEO_FORMATS
 from conro.physics.errors import PhysicsError, RenderError
 from conro.present.names import module_list
 from conro.present.words import expectation, plans
-from conro.scenario import ScenarioError, load_scenario, run_scenario
+from conro.scenario import Result, ScenarioError, load_scenario, run_scenario
+
+if TYPE_CHECKING:
+    from conro.physics.world import PhysicsWorld
 
 EXIT_CHECK_FAILED = 1
 
 
-def _check_outputs(args):
+def _check_outputs(args: argparse.Namespace) -> None:
     for name in ("out", "trace", "report"):
         value = getattr(args, name)
         if value is not None and not Path(value).parent.exists():
@@ -41,7 +46,7 @@ def _check_outputs(args):
         raise UsageError(f"--report {args.report}: a report is an .html file")
 
 
-def summary(result, console):
+def summary(result: Result, console: Console) -> None:
     """The run in a table (one row per component and epoch), the expectations in words,
     and what became of each plan.  Columns wrap rather than cut a name short."""
     table = Table(
@@ -89,7 +94,7 @@ def summary(result, console):
         console.print(f"{mark} {escape(expectation(c))}")
 
 
-def run(args):
+def run(args: argparse.Namespace) -> int:
     _check_outputs(args)
     if not Path(args.scenario).exists() and shipped(args.scenario) is not None:
         args.scenario = str(shipped(args.scenario))  # a shipped scenario, by its name
@@ -118,8 +123,9 @@ def run(args):
         console.print(f"trace: {args.trace}")
     if args.video:
         console.print(f"video: {args.video}")
-    if result.physics is not None and result.world.warnings():
-        console.print(f"[yellow]MuJoCo warnings: {result.world.warnings()}[/yellow]")
+    world = cast("PhysicsWorld", result.world)  # with physics, the run's world is one
+    if result.physics is not None and world.warnings():
+        console.print(f"[yellow]MuJoCo warnings: {world.warnings()}[/yellow]")
     if args.plot:
         from conro.present.plots import draw_epochs, draw_paths, draw_timeline
 

@@ -1,12 +1,14 @@
 """`conro shapes`: the shape table, or one shape's modules and links."""
 
+import argparse
+
 from rich.console import Console
 from rich.table import Table
 
 from conro.model.shapes import SHAPES, shape
 
 
-def run(args):
+def run(args: argparse.Namespace) -> int:
     console = Console()
     if args.shape is None:
         table = Table(title="CONRO shapes (use as `robot:` in a scenario)")

@@ -7,6 +7,7 @@ Exit 1 when some job failed, 130 when interrupted (the finished jobs stay; runni
 same command again resumes).
 """
 
+import argparse
 from importlib.util import find_spec
 from pathlib import Path
 
@@ -16,6 +17,7 @@ from rich.progress import (
     BarColumn,
     MofNCompleteColumn,
     Progress,
+    TaskID,
     TextColumn,
     TimeElapsedColumn,
     TimeRemainingColumn,
@@ -24,10 +26,11 @@ from rich.table import Table
 
 from conro.cli.errors import UsageError
 from conro.cli.files import write_atomic
-from conro.sweep import SweepError, finished, load_sweep, run_sweep
+from conro.sweep import Sweep, SweepError, finished, load_sweep, run_sweep
 from conro.sweep import run as sweep_run
 from conro.sweep.engine_local import LocalEngine
 from conro.sweep.engine_ray import RayEngine, available
+from conro.sweep.schema import Line
 from conro.sweep.store import Busy
 from conro.sweep.summary import failures, means_table, params_text
 
@@ -36,7 +39,7 @@ EXIT_INTERRUPTED = 130
 FAILURES_SHOWN = 5
 
 
-def _engine(args):
+def _engine(args: argparse.Namespace) -> LocalEngine | RayEngine:
     if args.engine == "local":
         if args.address:
             raise UsageError("--address joins a Ray cluster: give it with --engine ray")
@@ -47,16 +50,16 @@ def _engine(args):
 
 
 class _Bar(sweep_run.Progress):
-    def __init__(self, console, name):
+    def __init__(self, console: Console, name: str) -> None:
         self.console = console
         self.name = name
-        self.bar = None
-        self.task = None
+        self.bar: Progress | None = None
+        self.task: TaskID | None = None
         self.failed = 0
         self.finished = 0  # jobs done, before this run or in it
         self.total = 0
 
-    def start(self, total, skipped, engine):
+    def start(self, total: int, skipped: int, engine: sweep_run.Engine) -> None:
         if skipped:
             self.console.print(f"{skipped} of {total} jobs done before: skipped (--force redoes)")
         self.console.print(f"{total - skipped} jobs on {engine.describe()}")
@@ -75,19 +78,20 @@ class _Bar(sweep_run.Progress):
         self.bar.start()
         self.task = self.bar.add_task("jobs", total=total, completed=skipped, failed="")
 
-    def done(self, line):
+    def done(self, line: Line) -> None:
         self.failed += not line["ok"]
         self.finished += 1
         shown = f"{self.failed} failed" if self.failed else ""
+        assert self.bar is not None and self.task is not None  # start() came first
         self.bar.update(self.task, advance=1, failed=shown)
 
-    def stop(self):
+    def stop(self) -> None:
         if self.bar is not None:
             self.bar.stop()
             self.bar = None
 
 
-def _means_table(sweep, lines):
+def _means_table(sweep: Sweep, lines: list[Line]) -> Table:
     header, rows, first_number = means_table(sweep, lines)
     table = Table(title=f"{sweep.name}: mean (lowest–highest) over seeds")
     for k, head in enumerate(header):
@@ -97,7 +101,7 @@ def _means_table(sweep, lines):
     return table
 
 
-def _failures(lines, console):
+def _failures(lines: list[Line], console: Console) -> list[tuple[str, list[Line]]]:
     """Each distinct error once, with how many jobs it failed and one of them."""
     found = failures(lines)
     for k, (error, failed) in enumerate(found):
@@ -110,11 +114,11 @@ def _failures(lines, console):
     return found
 
 
-def _physics(sweep):
+def _physics(sweep: Sweep) -> bool:
     return any(j["video"] or j["scenario"].get("physics") not in (None, False) for j in sweep.jobs)
 
 
-def _plots(out, sweep, lines, console):
+def _plots(out: Path, sweep: Sweep, lines: list[Line], console: Console) -> list[Path]:
     try:
         from conro.present.sweep_plots import draw
     except ImportError:  # matplotlib is an extra
@@ -128,7 +132,7 @@ def _plots(out, sweep, lines, console):
     return paths
 
 
-def run(args):
+def run(args: argparse.Namespace) -> int:
     engine = _engine(args)
     out = Path(args.out)
     if out.exists() and not out.is_dir():
