@@ -11,7 +11,8 @@ mutated once a Configuration is built, so derived configurations share the untou
 ones (copy-on-write).
 """
 
-from collections.abc import Mapping
+from collections.abc import Iterable, Iterator, Mapping
+from typing import Any, NoReturn
 
 from conro.core.ports import FEMALE, MALES, NAMES
 from conro.model._bulk import gc_paused
@@ -24,6 +25,8 @@ __all__ = ["Configuration", "ConfigurationError"]
 
 _INDEX = {letter: i for i, letter in enumerate(NAMES)}
 
+Slot = list[Link | None]  # a module's connectors by number: the Link on each, or None
+
 
 class Configuration:
     """A valid set of named modules and links.
@@ -34,15 +37,15 @@ class Configuration:
 
     __slots__ = ("_slots", "_nlinks", "_cache")
 
-    def __init__(self, modules=(), links=()):
+    def __init__(self, modules: Iterable[str] = (), links: Iterable[str | Link] = ()) -> None:
         if isinstance(modules, str):
             raise ConfigurationError(f"modules must be a list of names, not the string {modules!r}")
         if isinstance(links, str):
             raise ConfigurationError(f"links must be a list of links, not the string {links!r}")
-        slots = {}
+        slots: dict[str, Slot] = {}
         self._slots = slots
         self._nlinks = 0
-        self._cache = {}
+        self._cache: dict[str, Any] = {}
         with gc_paused():
             for name in modules:
                 check_module_name(name)
@@ -54,7 +57,7 @@ class Configuration:
                 attach(item if type(item) is Link else parse_link(item), item)
 
     @classmethod
-    def _wrap(cls, slots, nlinks):
+    def _wrap(cls, slots: dict[str, Slot], nlinks: int) -> "Configuration":
         self = object.__new__(cls)
         self._slots = slots
         self._nlinks = nlinks
@@ -62,7 +65,7 @@ class Configuration:
         return self
 
     @classmethod
-    def from_dict(cls, spec):
+    def from_dict(cls, spec: Mapping[str, Any]) -> "Configuration":
         """From {"modules": [...], "links": [...]} ("links" may be left out)."""
         if not isinstance(spec, Mapping):
             raise ConfigurationError(
@@ -84,7 +87,7 @@ class Configuration:
 
     # -- building blocks ------------------------------------------------------------
 
-    def _attach(self, link, given=None):
+    def _attach(self, link: Link, given: object = None) -> None:
         """Record `link` in the (still private, mutable) slot lists."""
         slots = self._slots
         male, c, female = link
@@ -96,7 +99,7 @@ class Configuration:
         female_slot[FEMALE] = link
         self._nlinks += 1
 
-    def _refuse(self, link, given):
+    def _refuse(self, link: Link, given: object) -> NoReturn:
         """Raise the error that explains why `link` cannot be attached (the slow path)."""
         slots = self._slots
         given = str(link) if given is None else str(given)
@@ -114,35 +117,35 @@ class Configuration:
                 )
         raise AssertionError("_refuse called for an attachable link")
 
-    def _check_module(self, name):
+    def _check_module(self, name: str) -> Slot:
         if name not in self._slots:
             raise ConfigurationError(f"unknown module {name!r}")
         return self._slots[name]
 
-    def _iter_links(self):
+    def _iter_links(self) -> Iterator[Link]:
         # Each link sits in exactly one male slot of its male module.
         for slot in self._slots.values():
             for i in MALES:
-                if slot[i] is not None:
-                    yield slot[i]
+                if (link := slot[i]) is not None:
+                    yield link
 
     # -- the public view: modules, links, components -------------------------------
 
     @property
-    def modules(self):
+    def modules(self) -> list[str]:
         """Sorted list of module names (a fresh list: callers may modify it)."""
         if "modules" not in self._cache:
             self._cache["modules"] = sorted(self._slots)
         return list(self._cache["modules"])
 
     @property
-    def links(self):
+    def links(self) -> list[str]:
         """Sorted list of canonical link texts, male end first: 'm1.f-m2.b'."""
         if "links" not in self._cache:
             self._cache["links"] = sorted(str(link) for link in self._iter_links())
         return list(self._cache["links"])
 
-    def components(self):
+    def components(self) -> list[list[str]]:
         """Connected components: a sorted list of sorted lists of module names."""
         slots = self._slots
         seen = set()
@@ -168,15 +171,15 @@ class Configuration:
 
     # -- helpers for hosts and observers -------------------------------------------
 
-    def iter_links(self):
+    def iter_links(self) -> Iterator[Link]:
         """The Link objects, unsorted (in a fixed order): cheaper than link_objects()."""
         return self._iter_links()
 
-    def link_objects(self):
+    def link_objects(self) -> list[Link]:
         """The Link objects, in the order of `.links`."""
         return sorted(self._iter_links(), key=str)
 
-    def neighbours(self, module):
+    def neighbours(self, module: str) -> dict[str, tuple[str, str]]:
         """{connector letter: (other module, other connector letter)} for linked connectors."""
         result = {}
         for i, link in enumerate(self._check_module(module)):
@@ -187,16 +190,16 @@ class Configuration:
                     result[NAMES[i]] = (link[2], NAMES[FEMALE])
         return result
 
-    def link_at(self, module, connector):
+    def link_at(self, module: str, connector: str) -> Link | None:
         """The Link on `module`'s connector (a letter), or None if it is free."""
         slot = self._check_module(module)
         return slot[_INDEX[check_letter(connector)]]
 
-    def free_connectors(self, module):
+    def free_connectors(self, module: str) -> list[str]:
         """Letters of `module`'s connectors that carry no link, in b, l, r, f order."""
         return [NAMES[i] for i, link in enumerate(self._check_module(module)) if link is None]
 
-    def component_of(self, module):
+    def component_of(self, module: str) -> list[str]:
         """Sorted names of the modules connected to `module` (itself included)."""
         self._check_module(module)
         for comp in self.components():
@@ -204,18 +207,18 @@ class Configuration:
                 return comp
         raise AssertionError("unreachable")
 
-    def has_link(self, link):
+    def has_link(self, link: str | Link) -> bool:
         link = parse_link(link)
         slot = self._slots.get(link[0])
         return slot is not None and slot[_INDEX[link[1]]] == link
 
-    def to_dict(self):
+    def to_dict(self) -> dict[str, list[str]]:
         """{"modules": [...], "links": [...]}: what `from_dict` (and conro.configuration) take."""
         return {"modules": self.modules, "links": self.links}
 
     # -- derived configurations (each validated, self unchanged) -------------------
 
-    def with_link(self, link):
+    def with_link(self, link: str | Link) -> "Configuration":
         link = parse_link(link)
         slots = dict(self._slots)
         new = Configuration._wrap(slots, self._nlinks)
@@ -225,7 +228,7 @@ class Configuration:
         new._attach(link)
         return new
 
-    def without_link(self, link):
+    def without_link(self, link: str | Link) -> "Configuration":
         given = link
         link = parse_link(link)
         if not self.has_link(link):
@@ -237,7 +240,7 @@ class Configuration:
         slots[link[0]], slots[link[2]] = male, female
         return Configuration._wrap(slots, self._nlinks - 1)
 
-    def with_module(self, name, links=()):
+    def with_module(self, name: str, links: str | Iterable[str | Link] = ()) -> "Configuration":
         """A new module `name`, joined by `links` (each must have `name` as one end)."""
         check_module_name(name)
         if name in self._slots:
@@ -259,7 +262,7 @@ class Configuration:
             new._attach(link, item)
         return new
 
-    def without_module(self, name):
+    def without_module(self, name: str) -> "Configuration":
         """The configuration without module `name` and all its links."""
         slot = self._check_module(name)
         slots = dict(self._slots)
@@ -276,27 +279,27 @@ class Configuration:
 
     # -- value behaviour -------------------------------------------------------------
 
-    def __len__(self):
+    def __len__(self) -> int:
         return len(self._slots)
 
-    def __contains__(self, module):
+    def __contains__(self, module: object) -> bool:
         return module in self._slots
 
     @property
-    def link_count(self):
+    def link_count(self) -> int:
         return self._nlinks
 
-    def __eq__(self, other):
+    def __eq__(self, other: object) -> bool:
         if not isinstance(other, Configuration):
             return NotImplemented
         return self._slots == other._slots
 
-    def __hash__(self):
+    def __hash__(self) -> int:
         if "hash" not in self._cache:
             self._cache["hash"] = hash((frozenset(self._slots), frozenset(self._iter_links())))
         return self._cache["hash"]
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         if len(self._slots) <= 12:
             return f"Configuration(modules={self.modules!r}, links={self.links!r})"
         return f"<Configuration: {len(self._slots)} modules, {self._nlinks} links>"

@@ -34,12 +34,12 @@ FEMALE_LETTER = NAMES[FEMALE]  # 'b'
 MALE_LETTERS = tuple(NAMES[c] for c in MALES)  # ('l', 'r', 'f')
 
 
-def letter(c):
+def letter(c: int) -> str:
     """Letter of connector number `c`."""
     return NAMES[c]
 
 
-def check_letter(text):
+def check_letter(text: object) -> str:
     """Return `text` if it is a connector letter, else raise ConfigurationError naming it."""
     if not isinstance(text, str) or len(text) != 1 or text not in NAMES:
         raise ConfigurationError(
@@ -48,7 +48,7 @@ def check_letter(text):
     return text
 
 
-def is_male_letter(text):
+def is_male_letter(text: object) -> bool:
     return is_male(index(check_letter(text)))
 
 
@@ -60,35 +60,35 @@ class Port(tuple):
 
     __slots__ = ()
 
-    def __new__(cls, module, connector):
+    def __new__(cls, module: object, connector: object) -> "Port":
         return tuple.__new__(cls, (check_module_name(module), check_letter(connector)))
 
     @property
-    def module(self):
+    def module(self) -> str:
         return self[0]
 
     @property
-    def connector(self):
+    def connector(self) -> str:
         """The connector letter."""
         return self[1]
 
-    @property
-    def index(self):
+    @property  # (it hides tuple.index: a Port is not searched, its connector is named)
+    def index(self) -> int:  # type: ignore[override]
         """The connector number used by the controller (conro.core.ports)."""
         return NAMES.index(self[1])
 
     @property
-    def is_male(self):
+    def is_male(self) -> bool:
         return self[1] != FEMALE_LETTER
 
-    def __str__(self):
+    def __str__(self) -> str:
         return f"{self[0]}.{self[1]}"
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         return f"Port({str(self)!r})"
 
 
-def parse_port(text):
+def parse_port(text: object) -> Port:
     """Port from 'module.c'; ConfigurationError naming the text otherwise."""
     if not isinstance(text, str) or text.count(".") != 1:
         raise ConfigurationError(f"malformed port {text!r}: expected module.connector, e.g. 'm1.f'")

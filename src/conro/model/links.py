@@ -25,7 +25,7 @@ class Link(tuple):
 
     __slots__ = ()
 
-    def __new__(cls, male_module, male_connector, female_module):
+    def __new__(cls, male_module: str, male_connector: str, female_module: str) -> "Link":
         text = f"{male_module}.{male_connector}-{female_module}.{FEMALE_LETTER}"
         for name in (male_module, female_module):
             if not is_module_name(name):
@@ -39,41 +39,41 @@ class Link(tuple):
         return tuple.__new__(cls, (male_module, male_connector, female_module))
 
     @classmethod
-    def _trusted(cls, male_module, male_connector, female_module):
+    def _trusted(cls, male_module: str, male_connector: str, female_module: str) -> "Link":
         """Build without checks: for generators that construct only valid links."""
         return tuple.__new__(cls, (male_module, male_connector, female_module))
 
     @property
-    def male_module(self):
+    def male_module(self) -> str:
         return self[0]
 
     @property
-    def male_connector(self):
+    def male_connector(self) -> str:
         """Letter of the male connector: 'l', 'r' or 'f'."""
         return self[1]
 
     @property
-    def male_index(self):
+    def male_index(self) -> int:
         """Connector number of the male end (conro.core.ports numbering)."""
         return NAMES.index(self[1])
 
     @property
-    def female_module(self):
+    def female_module(self) -> str:
         return self[2]
 
     @property
-    def male(self):
+    def male(self) -> Port:
         return Port(self[0], self[1])
 
     @property
-    def female(self):
+    def female(self) -> Port:
         return Port(self[2], FEMALE_LETTER)
 
     @property
-    def modules(self):
+    def modules(self) -> tuple[str, str]:
         return (self[0], self[2])
 
-    def end_at(self, module):
+    def end_at(self, module: str) -> str:
         """Connector letter by which `module` takes part in this link."""
         if module == self[0]:
             return self[1]
@@ -81,14 +81,14 @@ class Link(tuple):
             return FEMALE_LETTER
         raise ConfigurationError(f"module {module!r} is not an end of link {str(self)!r}")
 
-    def __str__(self):
+    def __str__(self) -> str:
         return f"{self[0]}.{self[1]}-{self[2]}.b"
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         return f"Link({str(self)!r})"
 
 
-def _split_end(text, end):
+def _split_end(text: str, end: str) -> tuple[str, str]:
     """(module, letter) of one end 'name.c' of the link `text`."""
     if end.count(".") != 1:
         raise ConfigurationError(
@@ -105,7 +105,7 @@ def _split_end(text, end):
     return module, connector
 
 
-def parse_link(text):
+def parse_link(text: object) -> Link:
     """Canonical Link from 'A.c-B.c' in either order; ConfigurationError naming the text."""
     if isinstance(text, Link):
         return text
@@ -134,6 +134,6 @@ def parse_link(text):
     return Link._trusted(m1, c1, m2)
 
 
-def link_text(link):
+def link_text(link: object) -> str:
     """Canonical text of a link given as text or Link."""
     return str(parse_link(link))

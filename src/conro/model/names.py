@@ -6,17 +6,18 @@ usable inside the link notation `A.f-B.b`, so they may not contain the two separ
 """
 
 import re
+from typing import TypeGuard
 
 from conro.model.errors import ConfigurationError
 
 _NAME = re.compile(r"[^\s.\-]+")
 
 
-def is_module_name(name):
+def is_module_name(name: object) -> TypeGuard[str]:
     return isinstance(name, str) and _NAME.fullmatch(name) is not None
 
 
-def check_module_name(name):
+def check_module_name(name: object) -> str:
     """Return `name` if it is a valid module name, else raise ConfigurationError naming it."""
     if not is_module_name(name):
         raise ConfigurationError(

@@ -17,12 +17,18 @@ from conro.model.links import Link
 _MALE_LETTERS = ("l", "r", "f")
 
 
-def _rng(seed):
+def _rng(seed: int | random.Random) -> random.Random:
     # Accept a Random so callers (hypothesis, benchmarks) can thread one generator through.
     return seed if isinstance(seed, random.Random) else random.Random(seed)
 
 
-def random_links(n, seed=0, extra_links=0, trees=None, prefix="m"):
+def random_links(
+    n: int,
+    seed: int | random.Random = 0,
+    extra_links: int = 0,
+    trees: int | None = None,
+    prefix: str = "m",
+) -> tuple[list[str], list[Link]]:
     """(module names, Links) of a random valid configuration of `n` modules.
 
     The result is a forest of `trees` random trees (default: extra_links + 1, so at
@@ -47,9 +53,9 @@ def random_links(n, seed=0, extra_links=0, trees=None, prefix="m"):
     random = rng.random  # int(random() * k) is a uniform index, and much faster than randrange
     new = tuple.__new__  # Link._trusted without the call overhead, for a million links
     names = [f"{prefix}{i}" for i in range(1, n + 1)]
-    links = []
+    links: list[Link] = []
     # Free male ports, encoded as 3 * module index + (0, 1, 2) for (l, r, f).
-    free = []
+    free: list[int] = []
     with gc_paused():
         for i in range(n):
             if i >= trees:
@@ -72,13 +78,15 @@ def random_links(n, seed=0, extra_links=0, trees=None, prefix="m"):
     return names, links
 
 
-def random_tree(n, rng_seed=0):
+def random_tree(n: int, rng_seed: int | random.Random = 0) -> Configuration:
     """A random tree-shaped Configuration of `n` modules m1..mN, rooted at m1."""
     names, links = random_links(n, rng_seed)
     return Configuration(names, links)
 
 
-def random_configuration(n, seed=0, extra_links=0, trees=None):
+def random_configuration(
+    n: int, seed: int | random.Random = 0, extra_links: int = 0, trees: int | None = None
+) -> Configuration:
     """A random valid Configuration: `trees` random trees plus `extra_links` loop or
     merging links (see random_links)."""
     names, links = random_links(n, seed, extra_links, trees)

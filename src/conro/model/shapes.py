@@ -7,26 +7,31 @@ and the builders cannot disagree.
 """
 
 import re
+from collections.abc import Callable
+from typing import Any
 
 from conro.model.configuration import Configuration
 from conro.model.errors import ConfigurationError
 from conro.model.links import Link
 from conro.model.random_shapes import random_links
 
+Built = tuple[list[str], list[Link]]  # (module names, links)
 
-def _snake(n):
+
+def _snake(n: int) -> Built:
     names = [f"m{i}" for i in range(1, n + 1)]
     return names, [Link._trusted(names[i], "f", names[i + 1]) for i in range(n - 1)]
 
 
-def _loop(n):
+def _loop(n: int) -> Built:
     names, links = _snake(n)
     return names, links + [Link._trusted(names[-1], "f", names[0])]
 
 
-def _legged(spine):
+def _legged(spine: int) -> Built:
     # Spine s1..sK joined front to back, with a left leg Li and a right leg Ri on each si.
-    names, links = [], []
+    names: list[str] = []
+    links: list[Link] = []
     for i in range(1, spine + 1):
         s, left, right = f"s{i}", f"L{i}", f"R{i}"
         names += [s, left, right]
@@ -50,7 +55,17 @@ class Shape:
         "_build",
     )
 
-    def __init__(self, name, usage, min_size, modules, links, description, build, seeded=False):
+    def __init__(
+        self,
+        name: str,
+        usage: str,
+        min_size: int | None,
+        modules: str,
+        links: str,
+        description: str,
+        build: Callable[..., Built],
+        seeded: bool = False,
+    ) -> None:
         self.name = name
         self.usage = usage  # how it is written: "snake:N", "quadruped" or "tree:N[:S]"
         self.min_size = min_size  # None for shapes that take no size
@@ -60,7 +75,7 @@ class Shape:
         self.description = description
         self._build = build
 
-    def build(self, size=None, seed=0):
+    def build(self, size: int | None = None, seed: int = 0) -> Configuration:
         if self.seeded:
             names, links = self._build(size, seed)
         else:
@@ -133,7 +148,7 @@ SHAPES = {
 _USAGES = ", ".join(shape.usage for shape in SHAPES.values())
 
 
-def _whole(spec, what, text, least):
+def _whole(spec: str, what: str, text: str, least: int) -> int:
     # Digits only: no signs, spaces or underscores that int() would quietly accept.
     if not re.fullmatch(r"[0-9]+", text):
         raise ConfigurationError(
@@ -142,7 +157,7 @@ def _whole(spec, what, text, least):
     return int(text)
 
 
-def parse_shape(spec):
+def parse_shape(spec: object) -> tuple[Shape, int | None, int | None]:
     """(Shape, size or None, seed or None) from text such as 'snake:5' or 'tree:100:3';
     ConfigurationError naming it."""
     if not isinstance(spec, str):
@@ -170,13 +185,13 @@ def parse_shape(spec):
     return shape, size, seed
 
 
-def shape(spec):
+def shape(spec: object) -> Configuration:
     """The Configuration of a shape given as text, e.g. shape('snake:5')."""
     s, size, seed = parse_shape(spec)
     return s.build(size, seed or 0)
 
 
-def seeded(spec, seed):
+def seeded(spec: Any, seed: int) -> Any:
     """A scenario's robot spec with its seed filled in: 'tree:N' becomes 'tree:N:seed', so
     that a sweep over seeds draws a new tree each time.  Anything else is returned as is."""
     if isinstance(spec, str):
