@@ -1,19 +1,31 @@
 """Glue from the model (names, Link objects) to the world's port numbers."""
 
+from collections.abc import Mapping
+from typing import Any
+
 from ..core.params import LinkParams
 from ..core.ports import B, index
-from ..model import Configuration, configuration, parse_link
+from ..core.rules import RuleTable
+from ..model import Configuration, Link, configuration, parse_link
 from ..rules import default_rules
-from .world import World
+from .observer import Observer
+from .world import PortLink, World
 
 
-def link_ports(link):
+def link_ports(link: str | Link) -> PortLink:
     """(male module, male connector, female module, back connector) of a link or its text."""
     link = parse_link(link)
     return (link[0], index(link[1]), link[2], B)
 
 
-def make_world(robot, params=None, seed=0, observer=None, rules=None, **kw):
+def make_world(
+    robot: Configuration | str | Mapping[str, Any],
+    params: LinkParams | None = None,
+    seed: int = 0,
+    observer: Observer | None = None,
+    rules: RuleTable | None = None,
+    **kw: Any,
+) -> World:
     """A world hosting one controller per module of `robot` (a Configuration or a spec).
 
     rules: a RuleTable; default: the package's default decision rules.
@@ -33,7 +45,7 @@ def make_world(robot, params=None, seed=0, observer=None, rules=None, **kw):
     )
 
 
-def schedule(world, t, what, arg):
+def schedule(world: World, t: float, what: str, arg: Any) -> None:
     """world.schedule with links given as text: attach/detach 'A.f-B.b', add (name, [links])."""
     if what in ("attach", "detach"):
         arg = link_ports(arg)

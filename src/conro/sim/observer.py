@@ -8,11 +8,17 @@ read any of it.
 """
 
 import json
+import os
+from collections.abc import Iterable, Iterator
+from typing import TYPE_CHECKING, Any, cast
 
 from ..core.ports import NAMES
 
+if TYPE_CHECKING:
+    from .world import World
 
-def mask_letters(mask):
+
+def mask_letters(mask: int) -> str:
     """Connector mask as letters in b, l, r, f order: 0b1001 -> 'bf'."""
     return "".join(NAMES[c] for c in range(4) if mask >> c & 1)
 
@@ -21,27 +27,31 @@ _CONNECTOR_NOTES = ("absent", "suspect", "bad_frame", "frame_lost")
 
 
 class Observer:
-    def __init__(self, frames=False, joints=False, notes=None):
+    def __init__(
+        self, frames: bool = False, joints: bool = False, notes: Iterable[str] | None = None
+    ) -> None:
         """notes: the kinds of controller notes to keep (default: all).  Whatever is kept,
         `last[kind]` is the time of the latest note of each kind and `counts[kind]` their
         number, so that a benchmark can watch a million modules without a trace."""
         self.frames = frames
         self.joints = joints
         self.keep = None if notes is None else frozenset(notes)
-        self.records = []  # (t, module number or -1 for the world, what, detail)
-        self.last = {}
-        self.counts = {}
-        self.started = {}  # module number -> (time its behaviour starts, behaviour index)
+        # (t, module number or -1 for the world, what, detail)
+        self.records: list[tuple[float, int, str, Any]] = []
+        self.last: dict[str, float] = {}
+        self.counts: dict[str, int] = {}
+        # module number -> (time its behaviour starts, behaviour index)
+        self.started: dict[int, tuple[float, int]] = {}
         # message kind -> frames sent again after a missing acknowledgement (the world's
         # frame counts include them): frames minus these are messages
-        self.retried = {}
-        self.names = None
+        self.retried: dict[int, int] = {}
+        self.names: list[str] | None = None
 
-    def bind(self, world):
+    def bind(self, world: "World") -> None:
         self.names = world.names  # append-only, so module numbers stay valid
 
     # -- from the world ------------------------------------------------------------------
-    def note(self, t, i, what, detail):
+    def note(self, t: float, i: int, what: str, detail: Any) -> None:
         if what == "behaviour":
             self.started[i] = (t + detail[2], detail[0])
         elif what == "retry":
@@ -51,50 +61,50 @@ class Observer:
         if self.keep is None or what in self.keep:
             self.records.append((t, i, what, detail))
 
-    def world(self, t, what, arg):
+    def world(self, t: float, what: str, arg: Any) -> None:
         self.records.append((t, -1, what, arg))
 
-    def frame_sent(self, t, i, c, data):
+    def frame_sent(self, t: float, i: int, c: int, data: bytes | bytearray) -> None:
         if self.frames:
             self.records.append((t, i, "frame_sent", (c, len(data))))
 
-    def frame_lost(self, t, i, c):
+    def frame_lost(self, t: float, i: int, c: int) -> None:
         if self.frames:
             self.records.append((t, i, "frame_lost", c))
 
-    def frame_arrived(self, t, i, c, data):
+    def frame_arrived(self, t: float, i: int, c: int, data: bytes | bytearray) -> None:
         if self.frames:
             self.records.append((t, i, "frame_arrived", (c, len(data))))
 
-    def joint(self, t, i, joint, step):
+    def joint(self, t: float, i: int, joint: int, step: int) -> None:
         if self.joints:
             self.records.append((t, i, "joint", (joint, step)))
 
     # -- questions -----------------------------------------------------------------------
     @property
-    def detections(self):
+    def detections(self) -> list[tuple[float, str, int, int]]:
         """(t, module, old mask, new mask) of every topology change a module reported."""
-        names = self.names
+        names = cast(list[str], self.names)  # bound to its world by then
         return [(t, names[i], d[0], d[1]) for t, i, w, d in self.records if w == "topology"]
 
     # -- output --------------------------------------------------------------------------
-    def dicts(self):
+    def dicts(self) -> Iterator[dict[str, Any]]:
         """The records as dicts {"t", "m", "ev", ...fields}, in the order they happened."""
-        names = self.names
+        names = cast(list[str], self.names)  # bound to its world by then
         for t, i, what, detail in self.records:
             rec = {"t": round(t, 9), "m": names[i] if i >= 0 else "", "ev": what}
             rec.update(_fields(what, detail))
             yield rec
 
-    def jsonl(self):
+    def jsonl(self) -> str:
         return "".join(json.dumps(r, sort_keys=True) + "\n" for r in self.dicts())
 
-    def write(self, path):
+    def write(self, path: str | os.PathLike[str]) -> None:
         with open(path, "w", encoding="utf-8") as fh:
             fh.write(self.jsonl())
 
 
-def _fields(what, detail):
+def _fields(what: str, detail: Any) -> dict[str, Any]:
     if what == "topology":
         return {"old": mask_letters(detail[0]), "new": mask_letters(detail[1])}
     if what == "app":
@@ -114,7 +124,7 @@ def _fields(what, detail):
     return {"arg": _plain(detail)}
 
 
-def _plain(x):
+def _plain(x: Any) -> Any:
     if isinstance(x, bytes | bytearray):
         return x.hex()
     if isinstance(x, tuple | list):

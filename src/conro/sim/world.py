@@ -23,11 +23,15 @@ import heapq
 import random
 from array import array
 from collections import deque
+from collections.abc import Callable, Collection, Iterable, Sequence
+from typing import Any
 
 from ..core import actions as A
 from ..core.controller import Controller
+from ..core.params import LinkParams
 from ..core.registry import TICK_KEY as TICK
 from ..core.rng import derive_seed
+from ..core.rules import RuleTable
 from ..model._bulk import gc_paused
 from .engine import Engine
 from .observer import Observer
@@ -48,9 +52,21 @@ _TOPOLOGY = ("attach", "detach", "add", "remove", "fail")
 _TIMER, _LINE, _PROBE, _SEND, _NOTE = A.TIMER, A.LINE, A.PROBE, A.SEND, A.NOTE
 _JOINT, _DOCK, _UNDOCK = A.JOINT, A.DOCK, A.UNDOCK
 
+PortLink = tuple[str, int, str, int]  # (male module, male connector, female module, its c)
+Action = tuple[int, Any, Any]  # (op, a, b), as the controller returns them
+
 
 class World:
-    def __init__(self, modules, links, params, seed=0, observer=None, boot_spread=None, rules=None):
+    def __init__(
+        self,
+        modules: Iterable[str],
+        links: Iterable[PortLink],
+        params: LinkParams,
+        seed: int = 0,
+        observer: Observer | None = None,
+        boot_spread: float | None = None,
+        rules: RuleTable | None = None,
+    ) -> None:
         """`links` are (male module, male connector, female module, female connector);
         `rules` is the decision-rule table every module holds (core.rules.RuleTable)."""
         self.p = params
@@ -60,9 +76,9 @@ class World:
         self.obs = observer if observer is not None else Observer()
         self.rng = random.Random(seed * 1000003 + _HOST_SEED_SALT)  # loss, drift, boot
         self.loss = params.loss
-        self.names = []
-        self.index = {}
-        self.ctl = []
+        self.names: list[str] = []
+        self.index: dict[str, int] = {}
+        self.ctl: list[Controller] = []
         self.rate = array("d")
         self.peer = array("q")
         self.out_level = bytearray()
@@ -70,16 +86,18 @@ class World:
         self.present = bytearray()
         self.obs.bind(self)
         self.frames_sent = 0
-        self.frames_by_kind = {}  # message kind -> frames sent (repeats included)
-        self.bytes_by_kind = {}  # message kind -> bytes of those frames
+        self.frames_by_kind: dict[int, int] = {}  # message kind -> frames sent (repeats included)
+        self.bytes_by_kind: dict[int, int] = {}  # message kind -> bytes of those frames
         self.sent_by = array("q")  # frames sent by each module (repeats included)
-        self.before_change = None  # called as f(world, t) before a topology event
+        # called as f(world, t) before a topology event
+        self.before_change: Callable[[World, float], None] | None = None
         # Where a module's connector can dock: {(module, connector): (module, connector)}.
         # The simulator has no geometry; a host that has it (physics) decides by distance.
-        self.contacts = {}
+        self.contacts: dict[tuple[str, int], tuple[str, int]] = {}
         self.frames_lost = 0
         self.pulses_lost = 0
-        self._edges = deque()  # handshake edges of this instant, not yet delivered
+        # handshake edges of this instant, not yet delivered: (port, level)
+        self._edges: deque[tuple[int, int]] = deque()
         self._draining = False
         self.events = 0  # heap events processed
         self.pulses = 0  # probing pulses delivered (synchronously, not through the heap)
@@ -91,7 +109,7 @@ class World:
             self._attach(*link)
 
     # -- building ----------------------------------------------------------------------
-    def _new_module(self, name, t):
+    def _new_module(self, name: str, t: float) -> int:
         old = self.index.get(name)
         if old is not None and self.present[old]:
             raise ValueError(f"module {name} already exists")
@@ -109,13 +127,13 @@ class World:
         self.engine.at(t + self.rng.uniform(0.0, self.boot_spread), EV_BOOT, i)
         return i
 
-    def _port(self, name, c):
+    def _port(self, name: str, c: int) -> int:
         i = self.index.get(name)
         if i is None or not self.present[i]:
             raise ValueError(f"module {name} does not exist")
         return i * 4 + c
 
-    def _attach(self, a, ca, b, cb):
+    def _attach(self, a: str, ca: int, b: str, cb: int) -> None:
         pa, pb = self._port(a, ca), self._port(b, cb)
         if self.peer[pa] >= 0 or self.peer[pb] >= 0:
             if self.peer[pa] == pb:
@@ -129,7 +147,7 @@ class World:
             if self.out_level[src]:
                 self.engine.at(t + self.p.bit, EV_LINE, dst >> 2, dst & 3, 1)
 
-    def _detach_port(self, pa):
+    def _detach_port(self, pa: int) -> None:
         pb = self.peer[pa]
         if pb < 0:
             return
@@ -141,7 +159,7 @@ class World:
                 self.engine.at(t + self.p.bit, EV_LINE, dst >> 2, dst & 3, 0)
 
     # -- the global view (observer and tests only) ------------------------------------
-    def true_topology(self, name):
+    def true_topology(self, name: str) -> int:
         """Mask of connectors of `name` linked to a live module (what probing should see)."""
         i = self.index[name]
         mask = 0
@@ -153,23 +171,23 @@ class World:
                 mask |= 1 << c
         return mask
 
-    def controller(self, name):
+    def controller(self, name: str) -> Controller:
         return self.ctl[self.index[name]]
 
-    def live_modules(self):
+    def live_modules(self) -> list[str]:
         return [n for i, n in enumerate(self.names) if self.alive[i]]
 
-    def local_time(self, i, t):
+    def local_time(self, i: int, t: float) -> float:
         return t * self.rate[i]
 
     # -- scenario events ------------------------------------------------------------------
-    def schedule(self, t, what, arg):
+    def schedule(self, t: float, what: str, arg: Any) -> None:
         """what: attach/detach (male mod, c, female mod, c), add (name, [links]), remove,
         fail (name), loss (p), task (name, task), send (name, c, payload), or call (a
         function f(world, t), for observers that look at a given moment)."""
         self.engine.at(t, EV_WORLD, -1, what, arg)
 
-    def _apply(self, t, what, arg):
+    def _apply(self, t: float, what: str, arg: Any) -> None:
         obs = self.obs
         if what in _TOPOLOGY and self.before_change is not None:
             self.before_change(self, t)
@@ -224,7 +242,7 @@ class World:
         obs.world(t, what, arg)
 
     # -- carrying out actions -------------------------------------------------------------
-    def _do(self, i, t, acts):
+    def _do(self, i: int, t: float, acts: Iterable[Action]) -> None:
         eng = self.engine
         for op, a, b in acts:
             if op == _TIMER:
@@ -253,11 +271,11 @@ class World:
         if self._edges and not self._draining:
             self._drain(t)
 
-    def _joint(self, i, t, joint, step):
+    def _joint(self, i: int, t: float, joint: int, step: int) -> None:
         """A JOINT action: the simulator has no bodies, so it is only observed."""
         self.obs.joint(t, i, joint, step)
 
-    def _dock_partner(self, i, c):
+    def _dock_partner(self, i: int, c: int) -> tuple[int, int] | None:
         """(module, connector) that connector c of module i can dock with now, or None.
 
         The simulator has no geometry: `contacts` (from a plan's `to:`) stands for the
@@ -268,7 +286,7 @@ class World:
         j = self.index.get(other[0])
         return None if j is None else (j, other[1])
 
-    def _dock(self, i, t, c, dock):
+    def _dock(self, i: int, t: float, c: int, dock: bool) -> None:
         """Carry out a module's DOCK or UNDOCK on connector c; report after DOCK_TIME."""
         port = i * 4 + c
         if dock:
@@ -297,12 +315,12 @@ class World:
         self.obs.note(t, i, "dock" if dock else "undock", (c, ok))
         self.engine.at(t + DOCK_TIME, EV_DOCK, i, c, ok)
 
-    def _dock_link(self, a, ca, b, cb):
+    def _dock_link(self, a: str, ca: int, b: str, cb: int) -> None:
         """The link a module's own DOCK makes (a host with bodies makes it differently
         from a scenario's attach)."""
         self._attach(a, ca, b, cb)
 
-    def piece(self, i):
+    def piece(self, i: int) -> set[int]:
         """Module numbers joined to module i by present links, dead ones included (a
         failed module's latches still hold); epochs.components is the live view."""
         seen = {i}
@@ -317,11 +335,13 @@ class World:
                     stack.append(q >> 2)
         return seen
 
-    def motion(self, comp, start, end, converged_at):
+    def motion(
+        self, comp: Collection[int], start: float, end: float, converged_at: float | None
+    ) -> dict[str, Any]:
         """Result fields on how a component (module numbers) moved from start to end."""
         return {"displacement_m": None}
 
-    def _send(self, i, t, c, frame):
+    def _send(self, i: int, t: float, c: int, frame: bytes | bytearray) -> None:
         self.frames_sent += 1
         self.sent_by[i] += 1
         kind = frame[0] >> 2
@@ -341,7 +361,7 @@ class World:
         arrive = start + self.p.frame_time(len(frame))
         heapq.heappush(eng.heap, (arrive, eng.seq, EV_FRAME, q >> 2, q & 3, (i * 4 + c, frame)))
 
-    def _drain(self, t):
+    def _drain(self, t: float) -> None:
         """Deliver the handshake edges raised at time t, in the order they were raised."""
         edges = self._edges
         self._draining = True
@@ -356,7 +376,7 @@ class World:
         finally:
             self._draining = False
 
-    def _pulse(self, i, t, mask, sigs):
+    def _pulse(self, i: int, t: float, mask: int, sigs: Sequence[int]) -> None:
         """Pulses of a PROBE action outside the tick's fast path (written out in _run)."""
         peer = self.peer
         alive = self.alive
@@ -379,7 +399,7 @@ class World:
                     self._do(j, t, acts)
 
     # -- the loop ------------------------------------------------------------------------
-    def run(self, until):
+    def run(self, until: float) -> int:
         """Process every event up to and including time `until`."""
         # The loop makes no reference cycles, while a collection would traverse every
         # module's state again and again: pause the cyclic collector meanwhile, and move
@@ -390,11 +410,11 @@ class World:
         with gc_paused():
             return self._run(until)
 
-    def release(self):
+    def release(self) -> None:
         """Let the cyclic collector see this world again (call when done with it)."""
         gc.unfreeze()
 
-    def _run(self, until):
+    def _run(self, until: float) -> int:
         eng = self.engine
         heap = eng.heap
         pop = heapq.heappop
