@@ -48,4 +48,4 @@ storms: $(STAMP)
 	$(BIN)/python bench/storms.py --storms 10000
 
 clean:
-	rm -rf $(VENV) .mpy conro-demo .pytest_cache mutants storm-failures
+	rm -rf $(VENV) .mpy conro-demo .pytest_cache .mypy_cache mutants storm-failures

@@ -3,19 +3,25 @@ conro.kinematics.frames (x from the back connector towards the front, y left, z 
 """
 
 import math
+from collections.abc import Iterable, Sequence
 
 import numpy as np
+import numpy.typing as npt
 
 from ..core.ports import B, F
-from ..kinematics.frames import connector_frame, front_offset, mate_pose, rot_z
+from ..kinematics.frames import Vec, connector_frame, front_offset, mate_pose, rot_z
+from ..sim.world import PortLink
+from .model import ModuleModel
+
+FlatPose = tuple[Vec, float]  # (position, yaw) of a module lying flat, joints straight
 
 
-def yaw_quat(yaw):
+def yaw_quat(yaw: float) -> npt.NDArray[np.float64]:
     """MuJoCo quaternion (w, x, y, z) of a turn by `yaw` radians about z."""
     return np.array([math.cos(yaw / 2), 0.0, 0.0, math.sin(yaw / 2)])
 
 
-def connector_at(mm, pose, c):
+def connector_at(mm: ModuleModel, pose: FlatPose, c: int) -> Vec:
     """World point of connector c of a module lying at `pose` (position, yaw), joints straight."""
     pos, yaw = pose
     point, _ = connector_frame(mm, c)
@@ -24,7 +30,9 @@ def connector_at(mm, pose, c):
     return pos + rot_z(yaw) @ point
 
 
-def layout(mm, modules, links):
+def layout(
+    mm: ModuleModel, modules: Sequence[str], links: Iterable[PortLink]
+) -> dict[str, FlatPose]:
     """Flat starting poses {module: (position, yaw)} of every module, joints straight.
 
     Each component is laid out along its links (breadth first) from its first module whose
@@ -32,11 +40,11 @@ def layout(mm, modules, links):
     components sit side by side along y.  A link that closes a loop is left to its weld.
     `links` are (male module, connector, female module, back connector).
     """
-    adj = {m: [] for m in modules}
+    adj: dict[str, list[tuple[int, str, bool]]] = {m: [] for m in modules}
     for a, ca, b, _ in links:
         adj[a].append((ca, b, True))
         adj[b].append((ca, a, False))
-    poses = {}
+    poses: dict[str, FlatPose] = {}
     y_next = 0.0
     z = mm.height / 2
     backed = {b for _, _, b, _ in links}
@@ -70,7 +78,12 @@ def layout(mm, modules, links):
     return poses
 
 
-def standing_rings(mm, modules, links, poses):
+def standing_rings(
+    mm: ModuleModel,
+    modules: Sequence[str],
+    links: Sequence[PortLink],
+    poses: dict[str, FlatPose],
+) -> tuple[dict[str, tuple[Vec, npt.NDArray[np.float64]]], dict[str, float]]:
     """Pieces that are one loop of axial links (a `loop:N`), stood up as a ring on its
     side, as CONRO's ring stood to roll: every pitch joint at 360/N degrees (when the
     joints bend that far), the ring's first module on the floor where the flat layout put
@@ -80,7 +93,8 @@ def standing_rings(mm, modules, links, poses):
 
     axial = [(a, c, b) for a, c, b, _ in links if c == F]
     nxt = {a: b for a, _, b in axial}
-    placed, pitch = {}, {}
+    placed: dict[str, tuple[Vec, npt.NDArray[np.float64]]] = {}
+    pitch: dict[str, float] = {}
     for start in modules:
         if start in placed or start not in nxt:
             continue

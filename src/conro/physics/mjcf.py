@@ -8,35 +8,37 @@ neighbours, whose connectors sit exactly together, do not touch.
 """
 
 import math
+from collections.abc import Iterable, Sequence
 
 from ..core.ports import MALES
-from .geometry import front_offset, yaw_quat
+from .geometry import FlatPose, front_offset, yaw_quat
+from .model import ModuleModel
 
 PARK = 50.0  # modules that are not (or no longer) in the robot wait out here
 
 
-def park_position(mm, k):
+def park_position(mm: ModuleModel, k: int) -> tuple[float, float, float]:
     """Where physics slot k's module waits while it is not in the robot."""
     return (PARK + 0.3 * k, PARK, mm.height / 2)
 
 
-def body(k):
+def body(k: int) -> str:
     return f"mod{k}"
 
 
-def front(k):
+def front(k: int) -> str:
     return f"mod{k}f"
 
 
-def weld(k, c):
+def weld(k: int, c: int) -> str:
     return f"w{k}_{c}"
 
 
-def _v(*xs):
+def _v(*xs: float) -> str:
     return " ".join(f"{x:.6g}" for x in xs)
 
 
-def build_xml(mm, poses, count):
+def build_xml(mm: ModuleModel, poses: Sequence[FlatPose | None], count: int) -> str:
     """MJCF text for `count` modules; `poses[k]` is (position, yaw) or None (parked)."""
     hl, w, h = mm.half_length, mm.width, mm.height
     cl = mm.clearance
@@ -71,6 +73,7 @@ def build_xml(mm, poses, count):
     jx = front_offset(mm)[0]
     for k in range(count):
         pose = poses[k]
+        pos: Iterable[float]  # a parked module's point, or a laid-out position
         if pose is None:
             pos, yaw = park_position(mm, k), 0.0
         else:

@@ -58,7 +58,7 @@ PRESETS = {
 class ModuleModel:
     """The parameter table with overrides; refuses unknown names and non-positive values."""
 
-    def __init__(self, **overrides):
+    def __init__(self, **overrides: float) -> None:
         for key, value in overrides.items():
             if key not in DEFAULTS:
                 raise ValueError(f"unknown physics parameter {key!r}")
@@ -73,29 +73,29 @@ class ModuleModel:
                 f" ({period:g} s is {ratio:.3g} timesteps of {step:g} s)"
             )
 
-    def __getattr__(self, key):
+    def __getattr__(self, key: str) -> float:
         try:
             return self.__dict__["values"][key]
         except KeyError:
             raise AttributeError(key) from None
 
     @classmethod
-    def preset(cls, name, **overrides):
+    def preset(cls, name: str, **overrides: float) -> "ModuleModel":
         if name not in PRESETS:
             raise ValueError(f"unknown physics preset {name!r} (known: {', '.join(PRESETS)})")
         return cls(**{**PRESETS[name], **overrides})
 
     @property
-    def substeps(self):
+    def substeps(self) -> int:
         """Physics steps per control period (a whole number: checked on creation)."""
         return round(self.control_period / self.timestep)
 
     @property
-    def module_length(self):
+    def module_length(self) -> float:
         return 2 * self.half_length + self.joint_gap
 
     @property
-    def module_mass(self):
+    def module_mass(self) -> float:
         return 2 * self.half_mass + self.link_mass
 
 

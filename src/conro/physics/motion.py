@@ -2,20 +2,29 @@
 
 import bisect
 import math
+from collections.abc import Collection
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+import numpy.typing as npt
+
+if TYPE_CHECKING:
+    from .world import PhysicsWorld
 
 
 class Motion:
-    def __init__(self, world):
+    def __init__(self, world: "PhysicsWorld") -> None:
         self.world = world
-        self.times = []
-        self.coms = []  # per sample: every physics slot's centre of mass (n x 3)
+        self.times: list[float] = []
+        # per sample: every physics slot's centre of mass (n x 3)
+        self.coms: list[npt.NDArray[np.float64]] = []
         self.next = 0.0
 
-    def tick(self, t):
+    def tick(self, t: float) -> None:
         if t + 1e-9 >= self.next:
             self.sample(t)
 
-    def sample(self, t):
+    def sample(self, t: float) -> None:
         """Record every module's centre of mass now (a sample at the same time is redone)."""
         w = self.world
         com = w.d.subtree_com[w.back_id].copy()
@@ -26,7 +35,9 @@ class Motion:
             self.coms.append(com)
         self.next = t + w.mm.sample_period
 
-    def fields(self, comp, start, end, converged_at):
+    def fields(
+        self, comp: Collection[int], start: float, end: float, converged_at: float | None
+    ) -> dict[str, Any]:
         """displacement_m (horizontal, whole epoch), speed_cm_per_min (from the moment the
         component's gait converged, or the epoch's start), and the path [[t, x, y], ...]."""
         w = self.world

@@ -12,13 +12,25 @@ half size and ten frames a second, and thinned out further until it is under GIF
 
 import os
 import sys
+from collections.abc import Callable, Collection, Iterable
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 import mujoco
 import numpy as np
+import numpy.typing as npt
 
 from . import VIDEO_FORMATS as FORMATS
 from .errors import RenderError
+
+if TYPE_CHECKING:
+    from PIL.Image import Image as PILImage
+
+    from .world import PhysicsWorld
+
+Picture = npt.NDArray[np.uint8]  # (height, width, 3) RGB
+# caption(world, pieces): the caption's lines
+Caption = Callable[["PhysicsWorld", Iterable[Collection[int]]], list[str]]
 
 GIF_BUDGET = 5_000_000  # bytes
 PALETTE = [
@@ -27,7 +39,7 @@ PALETTE = [
 ]
 
 
-def _prefer_headless():
+def _prefer_headless() -> None:
     """Use EGL when mujoco was imported before conro.physics could ask for it (so that it
     chose GLFW) and there is no display for GLFW anyway."""
     if not sys.platform.startswith("linux") or os.environ.get("DISPLAY"):
@@ -47,8 +59,16 @@ class Recorder:
     """Attach to a PhysicsWorld: renders one frame every `1/fps` simulated seconds · speed."""
 
     def __init__(
-        self, world, path, fps=None, speed=1.0, width=640, height=400, stills=(), caption=None
-    ):
+        self,
+        world: "PhysicsWorld",
+        path: str | os.PathLike[str],
+        fps: int | None = None,
+        speed: float = 1.0,
+        width: int = 640,
+        height: int = 400,
+        stills: Iterable[float] = (),
+        caption: Caption | None = None,
+    ) -> None:
         """speed: simulated seconds per second of video (1: real time); fps: frames per
         second of video (20 for MP4, 10 for GIF); stills: simulated times whose frames are
         kept in `self.stills` (for a picture in a report); caption(world, pieces): lines
@@ -64,12 +84,12 @@ class Recorder:
         self.fps = fps
         self.speed = speed
         self.caption = caption
-        self.font = None
-        self.pieces = []
+        self.font: Any = None  # Pillow's font, once the first caption is drawn
+        self.pieces: list[set[int]] = []
         self.want = sorted(stills)
-        self.stills = {}
+        self.stills: dict[float, Picture] = {}
         self.tmp = self.path.with_name(".conro-" + self.path.name)
-        self.out = None
+        self.out: Any = None  # imageio's writer, or a _Gif
         _prefer_headless()
         try:
             self.renderer = mujoco.Renderer(world.m, height, width)
@@ -87,19 +107,19 @@ class Recorder:
         self.cam.type = mujoco.mjtCamera.mjCAMERA_FREE
         self.cam.azimuth = 120.0
         self.cam.elevation = -30.0
-        self.look = None
-        self.dist = None
+        self.look: npt.NDArray[np.float64] | None = None
+        self.dist: float | None = None
         self.next = 0.0
         world.on_step.append(self._step)
 
-    def _aim(self):
+    def _aim(self) -> None:
         w = self.world
         live = [w.slot[i] for i in range(len(w.names)) if w.present[i]]
         pts = w.d.subtree_com[w.back_id[live]]
         centre = pts.mean(axis=0)
         spread = float(np.max(np.linalg.norm(pts[:, :2] - centre[:2], axis=1))) if live else 0
         dist = max(0.6, 2.4 * spread + 0.3)
-        if self.look is None:
+        if self.look is None or self.dist is None:  # (the two are set together)
             self.look, self.dist = centre, dist
         else:  # follow smoothly, so that a cut or a join does not jerk the picture
             self.look = self.look + 0.1 * (centre - self.look)
@@ -107,7 +127,7 @@ class Recorder:
         self.cam.lookat[:] = self.look
         self.cam.distance = self.dist
 
-    def _step(self, world):
+    def _step(self, world: "PhysicsWorld") -> None:
         if world.t_phys + 1e-9 < self.next:
             return
         self.next += self.every
@@ -118,7 +138,7 @@ class Recorder:
             self.out = self._open()
         self.out.append_data(picture)
 
-    def _captioned(self, picture):
+    def _captioned(self, picture: Picture) -> Picture:
         """The frame with its caption: time and speed, then each piece by its colour."""
         from PIL import Image, ImageDraw, ImageFont
 
@@ -145,7 +165,7 @@ class Recorder:
             draw.text((x, y), text, fill=(0, 0, 0), font=font)
         return np.asarray(image)
 
-    def _open(self):
+    def _open(self) -> Any:
         import imageio.v2 as imageio
 
         if self.gif:
@@ -159,7 +179,7 @@ class Recorder:
             macro_block_size=8,
         )
 
-    def _colour(self):
+    def _colour(self) -> None:
         """Each piece of the robot in its own colour, so that a cut shows."""
         w = self.world
         seen = set()
@@ -179,7 +199,7 @@ class Recorder:
                 w.m.geom_rgba[back, :3] = base * 0.75 * dim
                 w.m.geom_rgba[front, :3] = np.minimum(1.0, base * 1.15) * dim
 
-    def frame(self):
+    def frame(self) -> Picture:
         """The picture now, as an (height, width, 3) uint8 array."""
         self._aim()
         self._colour()
@@ -189,7 +209,7 @@ class Recorder:
         r.scene.flags[mujoco.mjtRndFlag.mjRND_REFLECTION] = 0
         return r.render().copy()
 
-    def write(self):
+    def write(self) -> Path:
         """Finish the file (frames went to a temporary name: never half a video)."""
         try:
             if self.out is not None:
@@ -200,7 +220,7 @@ class Recorder:
             self.abandon()
         return self.path
 
-    def abandon(self):
+    def abandon(self) -> None:
         """Close everything and leave no temporary file (all that is left if the run failed)."""
         if self.out is not None:
             self.out.close()
@@ -215,22 +235,22 @@ class _Gif:
     which keeps it small; written on close, every other frame dropped (each shown twice
     as long) until it is under GIF_BUDGET."""
 
-    def __init__(self, path, fps):
+    def __init__(self, path: Path, fps: float) -> None:
         self.path = path
         self.fps = fps
-        self.frames = []
-        self.palette = None
+        self.frames: list[PILImage] = []
+        self.palette: PILImage | None = None
 
-    def append_data(self, picture):
+    def append_data(self, picture: Picture) -> None:
         from PIL import Image
 
         image = Image.fromarray(picture)
-        image = image.resize((image.width // 2, image.height // 2), Image.BOX)
+        image = image.resize((image.width // 2, image.height // 2), Image.Resampling.BOX)
         if self.palette is None:
             self.palette = _palette(image)
         self.frames.append(image.quantize(palette=self.palette, dither=Image.Dither.NONE))
 
-    def close(self):
+    def close(self) -> None:
         frames, ms = self.frames, 1000 / self.fps
         while True:
             frames[0].save(
@@ -242,7 +262,7 @@ class _Gif:
             frames, ms = frames[::2], 2 * ms
 
 
-def _palette(first):
+def _palette(first: "PILImage") -> "PILImage":
     """128 colours from the first frame and every piece colour in light and shade."""
     from PIL import Image
 
@@ -250,7 +270,10 @@ def _palette(first):
     strip = np.repeat(np.array([[(255 * c).astype(np.uint8) for c in shades]]), 8, axis=0)
     sheet = Image.new("RGB", (first.width, first.height + 8))
     sheet.paste(first, (0, 0))
-    sheet.paste(Image.fromarray(strip).resize((first.width, 8), Image.NEAREST), (0, first.height))
+    sheet.paste(
+        Image.fromarray(strip).resize((first.width, 8), Image.Resampling.NEAREST),
+        (0, first.height),
+    )
     return sheet.quantize(colors=128, dither=Image.Dither.NONE)
 
 

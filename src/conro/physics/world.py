@@ -15,14 +15,21 @@ moment are handled.  What the modules do becomes physical:
 """
 
 import math
+from collections.abc import Callable, Collection, Iterable, Iterator, Sequence
+from typing import Any
 
 import mujoco
 import numpy as np
+import numpy.typing as npt
 
 from ..core.joints import step_to_deg
+from ..core.params import LinkParams
 from ..core.ports import B
+from ..core.rules import RuleTable
 from ..kinematics.capture import dock_partner
-from ..sim.world import World
+from ..kinematics.frames import ConnectorPose, Vec
+from ..sim.observer import Observer
+from ..sim.world import PortLink, World
 from .errors import PhysicsError
 from .geometry import (
     connector_at,
@@ -44,11 +51,11 @@ _UNSTABLE = (
 )
 
 
-def _heading(xmat):
+def _heading(xmat: npt.NDArray[np.float64]) -> float:
     return math.atan2(xmat[3], xmat[0])  # the body's x axis, seen from above
 
 
-def _quat_mul(a, b):
+def _quat_mul(a: npt.NDArray[np.float64], b: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
     out = np.zeros(4)
     mujoco.mju_mulQuat(out, a, b)
     return out
@@ -57,16 +64,16 @@ def _quat_mul(a, b):
 class PhysicsWorld(World):
     def __init__(
         self,
-        modules,
-        links,
-        params,
-        seed=0,
-        observer=None,
-        rules=None,
-        model=None,
-        extra=(),
-        boot_spread=None,
-    ):
+        modules: Iterable[str],
+        links: Iterable[PortLink],
+        params: LinkParams,
+        seed: int = 0,
+        observer: Observer | None = None,
+        rules: RuleTable | None = None,
+        model: ModuleModel | None = None,
+        extra: Iterable[str] = (),
+        boot_spread: float | None = None,
+    ) -> None:
         """As World, plus `model` (a ModuleModel) and `extra`: names of modules that
         scenario events will add later (MuJoCo's model is built once, for all of them)."""
         self.mm = mm = model if model is not None else ModuleModel()
@@ -88,11 +95,12 @@ class PhysicsWorld(World):
         self.vadr = np.array([m.jnt_dofadr[m.body_jntadr[b]] for b in self.back_id])
         self.target = np.zeros(m.nu)  # servo targets (radians), rate-limited into ctrl
         self.stiff = 2 * mm.timestep
-        self.ramps = {}  # weld id -> physics time it was switched on, while it stiffens
-        self.slot = []  # world module number -> physics slot
+        self.ramps: dict[int, float] = {}  # weld id -> when it was switched on, while it stiffens
+        self.slot: list[int] = []  # world module number -> physics slot
         self.t_phys = 0.0
         self.steps = 0  # control periods done
-        self.on_step = []  # f(world) after every control period (video, probes)
+        # f(world) after every control period (video, probes)
+        self.on_step: list[Callable[[PhysicsWorld], None]] = []
         self._speed = math.radians(mm.servo_speed) * mm.control_period
         self._building = True  # links of the starting robot: no hand, stiff welds
         self.motion_log = Motion(self)
@@ -102,7 +110,7 @@ class PhysicsWorld(World):
         mujoco.mj_forward(m, self.d)
         self.motion_log.sample(0.0)
 
-    def _stand_rings(self):
+    def _stand_rings(self) -> None:
         """Put the starting robot's loops up as rings, their servos holding the bend."""
         d = self.d
         for name, (pos, rot) in self._rings.items():
@@ -116,7 +124,7 @@ class PhysicsWorld(World):
             self.target[2 * k] = d.ctrl[2 * k] = self._ring_pitch[name]
 
     # -- modules and welds ---------------------------------------------------------------
-    def _new_module(self, name, t):
+    def _new_module(self, name: str, t: float) -> int:
         if name not in self.slot_of:
             raise ValueError(f"module {name} was not declared to the physics host (extra=)")
         i = super()._new_module(name, t)
@@ -133,13 +141,13 @@ class PhysicsWorld(World):
             self._beside(i)
         return i
 
-    def _servos(self, k, on):
+    def _servos(self, k: int, on: bool) -> None:
         """Servos of physics slot k: holding (position control) or limp (damping only)."""
         for a in (2 * k, 2 * k + 1):
             self.m.actuator_gainprm[a, 0] = self.mm.servo_kp if on else 0.0
             self.m.actuator_biasprm[a, 1] = -self.mm.servo_kp if on else 0.0
 
-    def _attach(self, a, ca, b, cb, hand=True):
+    def _attach(self, a: str, ca: int, b: str, cb: int, hand: bool = True) -> None:
         """Link and weld; a scenario's attach (hand=True, after the start) first brings
         the two pieces together by hand."""
         pa, pb = self._port(a, ca), self._port(b, cb)
@@ -156,7 +164,7 @@ class PhysicsWorld(World):
             self._weld_on(male >> 2, male & 3, female >> 2, soft=soft)
         super()._attach(a, ca, b, cb)
 
-    def _detach_port(self, pa):
+    def _detach_port(self, pa: int) -> None:
         pb = self.peer[pa]
         if pb >= 0:
             male = pa if pa & 3 != B else pb
@@ -165,7 +173,7 @@ class PhysicsWorld(World):
             self.ramps.pop(w, None)
         super()._detach_port(pa)
 
-    def _gap_in_layout(self, a, ca, b, cb):
+    def _gap_in_layout(self, a: str, ca: int, b: str, cb: int) -> float:
         return float(
             np.linalg.norm(
                 connector_at(self.mm, self._poses[a], ca)
@@ -173,7 +181,7 @@ class PhysicsWorld(World):
             )
         )
 
-    def _weld_on(self, i, c, j, soft):
+    def _weld_on(self, i: int, c: int, j: int, soft: bool) -> None:
         """Weld connector c (male) of module i to the back of module j."""
         w = self.weld_id[(self.slot[i], c)]
         m = self.m
@@ -191,7 +199,7 @@ class PhysicsWorld(World):
             m.eq_solref[w] = (self.stiff, 1.0)
         self.d.eq_active[w] = 1
 
-    def _hand(self, i, c, j):
+    def _hand(self, i: int, c: int, j: int) -> None:
         """Bring the piece of female module j and the piece of male module i together:
         the smaller piece (j's on a tie) is lifted over so that the two connectors face
         each other `hand_gap` apart, turned about the vertical only (a pitched partner
@@ -233,12 +241,12 @@ class PhysicsWorld(World):
         mujoco.mj_comPos(self.m, d)
         self.motion_log.sample(self.t_phys)  # the next epoch starts from here
 
-    def _dock_partner(self, i, c):
+    def _dock_partner(self, i: int, c: int) -> tuple[int, int] | None:
         """The nearest free connector that a DOCK on connector c of module i can capture
         (conro.kinematics.capture, the rule every host uses)."""
         mujoco.mj_kinematics(self.m, self.d)
 
-        def free():
+        def free() -> Iterator[tuple[tuple[int, int], int, ConnectorPose]]:
             for j in range(len(self.names)):
                 if j == i or not (self.present[j] and self.alive[j]):
                     continue
@@ -248,28 +256,28 @@ class PhysicsWorld(World):
 
         return dock_partner(self.mm, c, self._connector(i, c), free())
 
-    def _connector(self, i, c):
+    def _connector(self, i: int, c: int) -> ConnectorPose:
         """(point, outward normal, up) of connector c of module number i, from MuJoCo."""
         bid = (self.back_id if c == B else self.front_id)[self.slot[i]]
         point, normal = connector_frame(self.mm, c)
         mat = self.d.xmat[bid].reshape(3, 3)
         return self.d.xpos[bid] + mat @ point, mat @ normal, mat[:, 2].copy()
 
-    def _dock_link(self, a, ca, b, cb):
+    def _dock_link(self, a: str, ca: int, b: str, cb: int) -> None:
         self._attach(a, ca, b, cb, hand=False)  # a module's own dock: the weld pulls
 
-    def _joint(self, i, t, joint, step):
+    def _joint(self, i: int, t: float, joint: int, step: int) -> None:
         super()._joint(i, t, joint, step)
         self.target[self.slot[i] * 2 + joint] = math.radians(step_to_deg(step))
 
-    def _apply(self, t, what, arg):
+    def _apply(self, t: float, what: str, arg: Any) -> None:
         super()._apply(t, what, arg)
         if what == "remove":
             self._park(self.index[arg])
         elif what == "fail":
             self._servos(self.slot[self.index[arg]], on=False)
 
-    def _beside(self, i):
+    def _beside(self, i: int) -> None:
         """Set a newly added module on the floor beside the robot (its links, if any,
         then bring it to its partner by hand)."""
         k = self.slot[i]
@@ -279,18 +287,18 @@ class PhysicsWorld(World):
         self._set_down(k, (x, y, self.mm.height / 2))
         mujoco.mj_kinematics(self.m, self.d)
 
-    def _park(self, i):
+    def _park(self, i: int) -> None:
         k = self.slot[i]
         self._set_down(k, park_position(self.mm, k))
 
-    def _set_down(self, k, position):
+    def _set_down(self, k: int, position: Sequence[float]) -> None:
         """Put physics slot k's module at rest at `position`, upright, facing +x."""
         a, v = self.qadr[k], self.vadr[k]
         self.d.qpos[a : a + 7] = (*position, 1.0, 0.0, 0.0, 0.0)
         self.d.qvel[v : v + 6] = 0.0
 
     # -- the clock -----------------------------------------------------------------------
-    def _physics_period(self):
+    def _physics_period(self) -> None:
         m, d, mm = self.m, self.d, self.mm
         ctrl = d.ctrl
         ctrl += np.clip(self.target - ctrl, -self._speed, self._speed)
@@ -306,10 +314,10 @@ class PhysicsWorld(World):
         self.steps += 1
         self.t_phys = self.steps * mm.control_period  # a whole number of timesteps
         self.motion_log.tick(self.t_phys)
-        for f in self.on_step:
-            f(self)
+        for hook in self.on_step:
+            hook(self)
 
-    def run(self, until):
+    def run(self, until: float) -> int:
         """Advance physics and events together to the first control moment >= `until`.
 
         Events are handled in whole control periods, right after the physics reaches the
@@ -323,7 +331,7 @@ class PhysicsWorld(World):
             n += super().run(self.t_phys)
         return n
 
-    def _check(self):
+    def _check(self) -> None:
         """Stop at the first sign of unstable physics (MuJoCo would quietly reset)."""
         bad = self.d.warning
         for w in _UNSTABLE:
@@ -333,7 +341,7 @@ class PhysicsWorld(World):
                     f" t = {self.t_phys:.3f} s; try a smaller timestep"
                 )
 
-    def warnings(self):
+    def warnings(self) -> dict[str, int]:
         """{MuJoCo warning name: count} of every warning raised so far."""
         out = {}
         for k, w in enumerate(self.d.warning):
@@ -341,10 +349,12 @@ class PhysicsWorld(World):
                 out[mujoco.mjtWarning(k).name] = int(w.number)
         return out
 
-    def motion(self, comp, start, end, converged_at):
+    def motion(
+        self, comp: Collection[int], start: float, end: float, converged_at: float | None
+    ) -> dict[str, Any]:
         return self.motion_log.fields(comp, start, end, converged_at)
 
-    def com(self, i):
+    def com(self, i: int) -> Vec:
         """Centre of mass of module number i (metres)."""
         return self.d.subtree_com[self.back_id[self.slot[i]]].copy()
 

@@ -186,7 +186,8 @@ def _physics(where: str, given: bool | dict[str, float | str]) -> "ModuleModel |
         except ValueError as e:
             raise ScenarioError(where, f"physics.{key}", str(e)) from None
     try:
-        return ModuleModel.preset(preset, **overrides)
+        # the checks above refused a string among the values
+        return ModuleModel.preset(preset, **cast(dict[str, float], overrides))
     except ValueError as e:
         raise ScenarioError(where, "physics", str(e)) from None
 

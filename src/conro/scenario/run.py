@@ -214,7 +214,12 @@ def run_scenario(
     if video is not None:
         from ..physics.video import Recorder as VideoRecorder
 
-        recorder = VideoRecorder(world, video, stills=stills, caption=_caption(log, loaded.rules))
+        recorder = VideoRecorder(
+            cast("PhysicsWorld", world),  # a video implies physics
+            video,
+            stills=stills,
+            caption=_caption(log, loaded.rules),
+        )
     _schedule(world, loaded)
     checks: list[dict[str, Any]] = []
     _expectations(world, loaded, checks)
