@@ -29,6 +29,7 @@ test: $(STAMP) $(MPY)
 lint: $(STAMP)
 	$(BIN)/ruff check src tests bench docs
 	$(BIN)/ruff format --check src tests bench docs
+	$(BIN)/mypy  # the package, as [tool.mypy] in pyproject.toml sets it
 
 bench: $(STAMP)
 	$(BIN)/python bench/probing.py
@@ -52,4 +53,4 @@ storms: $(STAMP)
 	$(BIN)/python bench/storms.py --storms 10000
 
 clean:
-	rm -rf $(VENV) .mpy conro-demo .pytest_cache mutants storm-failures
+	rm -rf $(VENV) .mpy conro-demo .pytest_cache .mypy_cache mutants storm-failures
