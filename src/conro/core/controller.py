@@ -202,6 +202,8 @@ class Controller:
 
     # -- tasks and plans -------------------------------------------------------------------
     def _take_task(self, now, task, out):
+        """Take up a task (code, priority[, plan, then]): negotiate it, and start its plan
+        if it won."""
         taken = self._neg().give(now, task[0], task[1], out)
         if taken and len(task) > 2 and task[2]:
             self._plan().begin(now, task[2], task[3], task[1], out)
@@ -225,11 +227,13 @@ class Controller:
         self._neg().give(now, then, priority, out)
 
     def _plan(self):
+        """This module's plan machine, made on first use."""
         if self.plan is None:
             self.plan = Plan(self)
         return self.plan
 
     def _neg(self):
+        """This module's negotiation, made on first use."""
         neg = self.neg
         if neg is None:
             neg = self.neg = Negotiation(self)
@@ -240,6 +244,7 @@ class Controller:
         (self.link or self._link()).send(now, c, kind, payload, out)
 
     def _link(self):
+        """This module's link layer, made on its first communication."""
         link = self.link
         if link is None:
             # A module that only probes never pays for these (a million modules fit).
@@ -280,12 +285,17 @@ class Controller:
 
     # -- callbacks of the link layer -------------------------------------------------------
     def link_signed(self, c, sig):
+        """Link event: a frame on c carried the neighbour's signature `sig` (for probing)."""
         self.prober.hear(c, sig)
 
     def link_evidence(self, now, c):
+        """Link event: the neighbour on c answered a handshake; probing takes it as
+        evidence."""
         self.prober.answered(now, c, self._out)
 
     def link_delivered(self, now, c, kind):
+        """Link event: a frame of `kind` on c was acknowledged (a plan's DONE goes on to the
+        plan)."""
         self.prober.communicated(now, c)
         self.sent += 1
         if kind == K_PLAN_DONE and self.plan is not None:
@@ -355,6 +365,7 @@ class Controller:
                 self.neg.topology_changed(now, out)
 
     def link_retry(self, now, c, kind):
+        """Link event: a frame of `kind` on c was lost and is tried again; NOTE retry."""
         self._out.append((NOTE, "retry", (c, kind)))
 
     def link_gave_up(self, now, c, kind):
@@ -367,6 +378,7 @@ class Controller:
             self.neg.topology_changed(now, out)
 
     def link_bad_frame(self, now, c):
+        """Link event: a frame on c failed its check and was dropped; NOTE bad_frame."""
         self.bad_frames += 1
         self._out.append((NOTE, "bad_frame", c))
 
@@ -401,6 +413,7 @@ class Controller:
             self.runner.resync(now, start, out)
 
     def behaviour_stop(self):
+        """Stop the running behaviour, if any (a new negotiation began)."""
         if self.runner is not None:
             self.runner.stop()
 

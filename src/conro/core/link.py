@@ -213,6 +213,8 @@ class Link:
 
     # -- the machine -------------------------------------------------------------------------
     def _fire(self, now, c, event, out):
+        """Dispatch `event` on connector c through CELLS: the first row whose guard holds
+        acts; an event with no row is counted and noted as illegal."""
         state = self.b[c]
         cell = CELLS[state * _EVENTS + event]
         if cell.__class__ is not tuple:  # one row, no guard: its action
@@ -227,23 +229,29 @@ class Link:
 
     # guards
     def _after_last_byte(self, now, c):
+        """Guard: the receiver's line fell after our frame's last byte (an acknowledgement)."""
         # A fall long before our last byte is no acknowledgement: it is the other module's
         # point C, both having requested at once.  (Half of T3 absorbs the clocks' drift.)
         return now >= self.t[FRAME_END + c] - 0.5 * self.p.t3
 
     def _line_held_dead(self, now, c):
+        """Guard: the neighbour's line stays High through max_tries answers without data."""
         # The answers to a line held High keep bringing no data: the neighbour is broken.
         return self.b[RX_TRIES + c] + 1 >= self.p.max_tries and self.b[LINE_IN + c]
 
     # actions
     def _nothing(self, now, c, out):
+        """Row action: the event changes nothing in this state."""
         pass
 
     def _answer(self, now, c, out):
+        """IDLE, line up: the neighbour asks to send; answer it (B) and wait T2 for its
+        frame."""
         self.up.link_evidence(now, c)
         self._answer_pending(now, c, out)
 
     def _request(self, now, c, out):
+        """IDLE, a frame queued: raise our line (A) and wait T1 for the answer."""
         # Start a send, unless the neighbour is already asking to send to us: answer it
         # first; our own frame waits in the queue.
         if self.b[LINE_IN + c]:
@@ -281,15 +289,19 @@ class Link:
         # else the T1 timer, still armed, fires later and serves as the ack deadline.
 
     def _take(self, now, c, out):
-        pass  # both sides requested at once and this frame crossed ours: no ack possible
+        """A frame we did not answer for (both requested at once and it crossed ours):
+        on_frame hands it up; no acknowledgement is possible."""
 
     def _absent(self, now, c, out):
+        """Nobody answered within T1 (REQ), or a line held High brings no data (ANS): the
+        neighbour is gone; drop the queue and tell the module."""
         out.append((LINE, c, 0))
         self.b[c] = IDLE
         self._drop_queue(c)
         self.up.link_absent(now, c)
 
     def _delivered(self, now, c, out):
+        """ACKW, the receiver's line fell after our last byte: the frame is delivered."""
         self.up.link_evidence(now, c)
         self.b[TX_TRIES + c] = 0
         self.b[TX_TAG + c] = (self.b[TX_TAG + c] & 1) ^ 1
@@ -306,6 +318,8 @@ class Link:
             self._resume(now, c, out)
 
     def _retry(self, now, c, out):
+        """A frame went unacknowledged: try again after a back-off, or give it up after
+        max_tries."""
         n = self.b[TX_TRIES + c] + 1
         if n >= self.p.max_tries:
             kind = self._pop(c)
@@ -322,12 +336,14 @@ class Link:
         self._timer(now, c, p.t2 + p.frame_time(MAX_FRAME) + p.t1 * self.rng.uniform(), out)
 
     def _acknowledge(self, now, c, out):
+        """ANS, a good frame: drop our line, which acknowledges it, and resume."""
         self.b[RX_TRIES + c] = 0
         out.append((LINE, c, 0))  # acknowledge
         self.h[c] = next_token(self.h[c])
         self._resume(now, c, out)
 
     def _wait_out(self, now, c, out):
+        """ANS, T2 out without a frame: drop our line and back off a random moment."""
         out.append((LINE, c, 0))
         self.b[RX_TRIES + c] += 1
         # If the neighbour's line is still High it may be answering us in turn: wait a
@@ -336,6 +352,7 @@ class Link:
         self._timer(now, c, self.p.t3 + self.p.t1 * self.rng.uniform(), out)
 
     def _resume(self, now, c, out):
+        """Back to IDLE: answer a line raised meanwhile, or send what is queued."""
         self.b[c] = IDLE
         if self.b[LINE_IN + c]:
             self._answer_pending(now, c, out)  # an edge we could not take while busy
@@ -344,6 +361,7 @@ class Link:
 
     # helpers
     def _timer(self, now, c, delay, out):
+        """Arm connector c's one timer `delay` from now (a new token replaces the old)."""
         t = next_token(self.h[c])
         self.h[c] = t
         self.t[c] = now + delay
@@ -361,6 +379,7 @@ class Link:
         return kind
 
     def _drop_queue(self, c):
+        """Forget what was queued on c (its neighbour is gone)."""
         if self.queue is not None:
             self.queue[c] = None
         self.b[TX_TRIES + c] = 0

@@ -243,6 +243,8 @@ class Negotiation:
         self._join(now, task, key, -1, out)
 
     def _info(self, c):
+        """The connector info a message carries: our connector c, and whether we are on the
+        spine."""
         return c | (4 if is_spine(self.mask) else 0)
 
     def _join(self, now, task, key, parent, out):
@@ -317,6 +319,7 @@ class Negotiation:
 
     # -- before probing has settled ---------------------------------------------------
     def _hear(self, c, task, key, info):
+        """Keep the best tree heard on c before probing settled (answered once it has)."""
         heard = self.heard
         if heard is None:
             heard = self.heard = [None, None, None, None]
@@ -457,6 +460,7 @@ class Negotiation:
         self._arm_sync(now, out, 1.5 * wave if 1.5 * wave > period else period)
 
     def _done(self, now, out):
+        """The tree agreed: DONE, START to every child, and run our behaviour."""
         self.state = DONE
         ch = self.children
         for c in range(4):
@@ -466,6 +470,7 @@ class Negotiation:
         self.ctl.behaviour_start(now, self, out)
 
     def _send_start(self, now, c, out):
+        """START to child c: the totals, the gait, the child's role and the time reference."""
         role = self.role  # the child's role follows from ours along a spine with legs
         if self.gait >= G_BUTTERFLY:
             role = role_from_parent(role, c, 1 if self.remote[c] & _SPINE else 0)
@@ -488,6 +493,7 @@ class Negotiation:
 
     # -- re-synchronisation ------------------------------------------------------------
     def _arm_sync(self, now, out, delay=None):
+        """Arm the root's SYNC timer (one sync_period from now, or after `delay`)."""
         self.sync_token = t = next_token(self.sync_token)
         period = self.ctl.p.sync_period
         out.append((TIMER, timer_key(t, SLOT_SYNC), period if delay is None else delay))
@@ -500,6 +506,7 @@ class Negotiation:
         self._arm_sync(now, out)
 
     def _send_sync(self, now, out):
+        """SYNC to every child: the time reference, refreshed down the tree."""
         ch = self.children
         if ch:
             msg = encode_sync(self.key)

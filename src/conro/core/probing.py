@@ -256,11 +256,14 @@ class Prober:
 
     # -- the machine -------------------------------------------------------------------------
     def state(self, c):
+        """Connector c's state: INACTIVE, ACTIVE or SUSPECT."""
         if not self.topo >> c & 1:
             return INACTIVE
         return SUSPECT if self.suspect >> c & 1 else ACTIVE
 
     def _step(self, now, c, event, out):
+        """Dispatch `event` on connector c through CELLS; an event with no row is counted
+        and noted as illegal."""
         bit = 1 << c
         state = (SUSPECT if self.suspect & bit else ACTIVE) if self.topo & bit else INACTIVE
         action = CELLS[state * _EVENTS + event]
@@ -271,37 +274,46 @@ class Prober:
         action(self, now, c)
 
     def _nothing(self, now, c):
+        """Row action: the event changes nothing in this state."""
         pass
 
     def _appear(self, now, c):
+        """INACTIVE, heard: a neighbour is there; the connector becomes active."""
         self.topo |= 1 << c
 
     def _suspect(self, now, c):
+        """ACTIVE, silent past the limit: suspect it and PING it at this tick."""
         self.suspect |= 1 << c
         self._ping |= 1 << c
 
     def _confirm(self, now, c):
+        """SUSPECT, answered: the neighbour is there after all; count the pulses loss took."""
         self.suspect &= ~(1 << c)
         missed = int((now - self.last_ev[c]) / self.p.tick)
         self.lost += missed if missed > 1 else 1
         self._reestimate(now)
 
     def _forget(self, now, c):
+        """Forget what was heard on c (its last evidence, signature and swap)."""
         self.swapped &= ~(1 << c)
         self.last_ev[c] = NEVER
         self.last_ev[4 + c] = NEVER
         self.heard[c] = NO_SIG
 
     def _vanish(self, now, c):
+        """A handshake found nobody: the connector becomes inactive and is forgotten."""
         self.suspect &= ~(1 << c)
         self.topo &= ~(1 << c)
         self._forget(now, c)
 
     def _swapped(self, now, c):
+        """ACTIVE or SUSPECT, a new signature: a hot swap, reported by check()."""
         pass  # reported by check(); the neighbour's signature is already the new one
 
     # -- the loss estimate -------------------------------------------------------------------
     def _reestimate(self, now):
+        """Update the loss estimate from the pulses expected and lost, and the silence limit
+        from it."""
         # Pulses that arrived: one per active connector and pulse spacing, less those lost.
         p = self.p
         expected = (now - self.since) / p.tick * _BITS[self.topo]
@@ -334,4 +346,5 @@ CELLS = _compile()
 
 
 def topology_note(old, new):
+    """The NOTE a host logs when a module's set of active connectors changes."""
     return (NOTE, "topology", (old, new))
