@@ -149,3 +149,19 @@ def test_a_behaviour_late_by_more_than_the_lead_starts_at_once_in_step():
 def test_a_controller_without_rules_holds_its_joints_straight():
     ctl = Controller(1, LinkParams())
     assert ctl.rules.behaviours == (("hold", 1.0, (127,), (127,)),)
+
+
+def test_a_phase_a_hair_below_a_whole_cycle_is_the_last_keyframe():
+    # (-1e-20) % 1.0 rounds to 1.0: the keyframe number must not run past the last one.
+    _, joints, _ = started(start=0.0, now=0.0, phase=-1e-20)
+    assert joints.moves == [(PITCH, 40), (YAW, 50)]
+
+
+def test_a_constant_pose_is_commanded_once_and_sets_no_timer():
+    _, joints, out = started(start=0.0, now=0.3, beh=("still", 1.0, (5,), (7,)))
+    assert joints.moves == [(PITCH, 5), (YAW, 7)]
+    assert timers(out) == []
+    _, joints, out = started(start=0.0, now=0.3, beh=("two", 1.0, (5, 6), (7,)))
+    assert joints.moves == [(PITCH, 5), (YAW, 7)]
+    ((_, delay),) = timers(out)  # two keyframes: the next one comes at 0.5 s
+    assert delay == pytest.approx(0.2)

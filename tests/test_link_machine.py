@@ -100,6 +100,15 @@ def test_a_line_falling_after_the_last_byte_is_the_acknowledgement():
     assert link.b[L.TX_TAG + F] == 1  # the sequence bit flipped, the fresh bit cleared
 
 
+def test_a_line_falling_exactly_half_of_t3_early_is_still_the_acknowledgement():
+    link, owner = make()
+    out = []
+    link.send(0.0, F, 9, b"ab", out)
+    link.on_line(0.0, F, 1, out)
+    link.on_line(link.t[L.FRAME_END + F] - 0.5 * P.t3, F, 0, [])  # the edge of the window
+    assert ("link_delivered", F, 9) in owner.calls
+
+
 def test_a_line_falling_long_before_the_last_byte_is_no_acknowledgement():
     link, owner = make()
     out = []

@@ -291,3 +291,28 @@ def test_a_vanished_connector_forgets_what_it_heard_and_nothing_else():
     ctl.on_probe(t + 0.1, F, SIG)  # f comes back: no swap left over from before
     acts = ctl.on_timer(t + P.tick, tick_key(ctl))
     assert notes(acts, "swapped") == [] and ctl.topology & 1 << F
+
+
+def test_halving_again_moves_the_start_by_half_of_what_it_covers():
+    pr = Prober(P)
+    pr.topo = 1 << F
+    pr.since = 1000 * P.tick  # already moved once
+    pr.lost = 100
+    pr._reestimate(6000 * P.tick)  # 5000 expected since the start: halve to 2500
+    assert pr.since == pytest.approx(3500 * P.tick) and pr.lost == 50
+
+
+def test_with_nothing_expected_and_nothing_lost_the_estimate_keeps_the_prior():
+    pr = Prober(P)
+    pr._reestimate(10.0)  # no active connector: nothing expected, nothing lost
+    assert pr.misses == pr.prior == P.misses_needed(P.loss)
+
+
+def test_a_frame_received_from_a_suspect_neighbour_ends_the_suspicion():
+    pr = Prober(P)
+    pr.topo = 1 << F
+    pr.suspect = 1 << F
+    out = []
+    pr.received(1.0, F, out)  # the prober on its own: a frame is an answer too
+    assert pr.suspect == 0 and pr.state(F) == 1
+    assert pr.last_ev[F] == 1.0
