@@ -260,3 +260,55 @@ def test_own_counts_and_roles_along_the_links():
     assert shape.role_from_parent((shape.ROLE_END, 0, 1, 1), B, 0) == (3, 0, 2, 1)
     assert shape.role_from_parent((shape.ROLE_NONE, 0, 0, 0), F, 0) == (0, 0, 0, 0)
     assert [shape.axial_step(c) for c in (B, L, R, F)] == [-1, 0, 0, 1]
+
+
+def test_the_index_coefficient_adds_index_times_its_share_of_a_cycle():
+    ANY = rules.ANY
+    table = rules.RuleTable(
+        ("g0",), (("a", 1.0, (1,), (2,)),), ((ANY, ANY, ANY, ANY, 0, 9, 0, (0, 0, 0.25, 0, 0, 0)),)
+    )
+    for index in (1, 3, -1):
+        _, phase = table.select(1, 0, (0, 0, 0, index), 0, 9)
+        assert phase == pytest.approx((0.25 * index) % 1.0)
+
+
+def test_an_unknown_task_is_refused_by_name():
+    with pytest.raises(
+        ValueError, match=r"unknown task 'fly' \(expected move, stop or reconfigure\)"
+    ):
+        tasks.task_code("fly")
+
+
+def test_a_task_given_is_noted_with_its_code_and_priority():
+    from conro.core.actions import NOTE
+    from conro.core.controller import Controller
+
+    ctl = Controller(1, LinkParams())
+    ctl.start(0.0)
+    acts = ctl.on_task(0.5, tasks.make_task("move", 2))
+    assert acts[0] == (NOTE, "task", (tasks.task_code("move"), 2))
+
+
+def test_frames_of_a_kind_nobody_knows_are_counted_as_bad_and_noted():
+    from conro.core.actions import NOTE
+    from conro.core.controller import Controller
+
+    ctl = Controller(1, LinkParams())
+    ctl.start(0.0)
+    for seq in (0, 1, 0):  # three new frames (alternating tags) of an unknown kind
+        acts = ctl.on_frame(1.0 + seq, ports.F, wire.encode_frame(12, seq, b"zz", 1, 400))
+        assert (NOTE, "bad_frame", ports.F) in acts
+    assert ctl.bad_frames == 3 and ctl.received == 3
+
+
+def test_the_controller_keeps_each_joints_position_apart():
+    from conro.core.controller import Controller
+
+    ctl = Controller(1, LinkParams())
+    out = []
+    ctl.move_joint(joints.PITCH, 40, out)
+    assert (ctl.pitch, ctl.yaw) == (40, joints.STEP_STRAIGHT)
+    ctl.move_joint(joints.YAW, 200, out)
+    assert (ctl.pitch, ctl.yaw) == (40, 200)
+    ctl.move_joint(joints.PITCH, 40, out)  # already there: no action
+    assert len(out) == 2

@@ -186,3 +186,26 @@ def test_a_frame_given_up_is_noted_with_its_connector_and_kind():
         deadline = timer(ctl.on_timer(0.0, backoff)) if ("gave_up" not in str(acts)) else None
     assert ("gave_up", (3, K_APP)) in [(w, d) for op, w, d in acts if op == 8]
     assert [w for op, w, d in acts if op == 8].count("retry") == 0
+
+
+def test_a_plan_travels_to_the_module_that_acts_and_its_outcome_comes_back():
+    # m1 has m2 let m3 go and dock it again, then has m2 let m1 itself go: that undock
+    # would cut the way back, so m2 confirms first and lets go once its DONE has crossed.
+    from conro.core.plan import DO_DOCK, DO_UNDOCK, DONE_SIZE, PLAN_SIZE
+    from conro.core.tasks import task_code
+
+    world = make_world("snake:3", params=P, seed=1, observer=Observer(frames=True))
+    world.contacts[("m2", 3)] = ("m3", 0)
+    steps = (((3,), 3, DO_UNDOCK), ((3,), 3, DO_DOCK), ((3,), 0, DO_UNDOCK))
+    task = make_task("reconfigure", 1) + (steps, task_code("move"))
+    world.schedule(T0, "task", ("m1", task))
+    world.run(T0 + 8.0)
+    notes = [(r["m"], r["ev"], r.get("ok")) for r in events(world, "undock", "dock")]
+    assert notes == [("m2", "undock", True), ("m2", "dock", True), ("m2", "undock", True)]
+    (done,) = events(world, "plan_done")
+    assert done["m"] == "m1" and done["arg"] == 3
+    frames = [(r["m"], r["n"] - OVERHEAD) for r in events(world, "frame_arrived")]
+    assert frames.count(("m2", PLAN_SIZE)) == 3 and frames.count(("m1", DONE_SIZE)) == 3
+    m1, m2 = world.controller("m1"), world.controller("m2")
+    assert m1.sent >= 3 and m2.received >= 3 and m2.sent >= 3 and m1.received >= 3
+    assert m1.topology == 0 and m2.neg.total == 2  # m1 alone; m2 and m3 agreed as two
