@@ -1,8 +1,10 @@
 """Offscreen rendering of a physics run: a camera that follows the robot, frames to a file.
 
-MuJoCo renders through EGL (set in conro.physics before mujoco is imported), so no display
-is needed.  Shadows are off: software GL draws them with speckles.  The camera looks at the
-centre of the modules in the robot and backs off as the pieces spread apart.
+MuJoCo renders through mujoco.Renderer with the backend MUJOCO_GL names, so no display is
+needed with EGL: run_scenario asks for it (gl.prefer_headless_gl) before mujoco is first
+imported; code that builds a PhysicsWorld itself calls that first, or sets MUJOCO_GL.
+Shadows are off: software GL draws them with speckles.  The camera looks at the centre of
+the modules in the robot and backs off as the pieces spread apart.
 
 A video plays in real time unless a speed is asked for, which the caption then says; the
 caption (drawn with Pillow, which imageio needs anyway) gives the simulated time and what
@@ -10,14 +12,13 @@ the scenario layer says of each piece, next to the piece's colour.  A GIF is ren
 half size and ten frames a second, and thinned out further until it is under GIF_BUDGET.
 """
 
-import os
-import sys
 from pathlib import Path
 
 import mujoco
 import numpy as np
 
 from . import VIDEO_FORMATS as FORMATS
+from . import gl
 from .errors import RenderError
 
 GIF_BUDGET = 5_000_000  # bytes
@@ -25,22 +26,6 @@ PALETTE = [
     np.array(c)
     for c in ((0.2, 0.45, 0.9), (0.95, 0.55, 0.15), (0.3, 0.75, 0.35), (0.85, 0.3, 0.35))
 ]
-
-
-def _prefer_headless():
-    """Use EGL when mujoco was imported before conro.physics could ask for it (so that it
-    chose GLFW) and there is no display for GLFW anyway."""
-    if not sys.platform.startswith("linux") or os.environ.get("DISPLAY"):
-        return
-    try:
-        from mujoco.rendering.classic import gl_context
-    except ImportError:  # older mujoco
-        from mujoco import gl_context
-    current = getattr(gl_context, "GLContext", None)
-    if current is None or current.__module__ == "mujoco.glfw":
-        from mujoco.egl import GLContext
-
-        gl_context.GLContext = GLContext
 
 
 class Recorder:
@@ -70,14 +55,10 @@ class Recorder:
         self.stills = {}
         self.tmp = self.path.with_name(".conro-" + self.path.name)
         self.out = None
-        _prefer_headless()
         try:
             self.renderer = mujoco.Renderer(world.m, height, width)
         except Exception as e:  # no GL context: say what is missing, once
-            raise RenderError(
-                f"offscreen rendering is not available ({e}); it needs EGL (libEGL, e.g."
-                " Mesa) or another backend through MUJOCO_GL=osmesa"
-            ) from None
+            raise RenderError(f"offscreen rendering is not available ({e}); {gl.hint()}") from None
         m = world.m  # the two box geoms of each module: (back half, front half)
         self.geoms = [
             (m.body_geomadr[b], m.body_geomadr[f])

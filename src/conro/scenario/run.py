@@ -178,6 +178,10 @@ def run_scenario(
             physics = ModuleModel()
     elif physics is None:
         physics = loaded.physics
+    if video is not None:  # before the world imports mujoco, which reads MUJOCO_GL once
+        from ..physics.gl import prefer_headless_gl
+
+        prefer_headless_gl()
     world = _world(loaded, trace, physics)
     log = EpochLog(world, loaded.rules)
     recorder = None
@@ -192,13 +196,10 @@ def run_scenario(
         setup(world)
     until = loaded.model.until
     try:
-        try:
-            for k in range(1, STEPS + 1):
-                world.run(until * k / STEPS)
-                if progress is not None:
-                    progress(world.engine.now, until)
-        finally:
-            world.release()
+        for k in range(1, STEPS + 1):
+            world.run(until * k / STEPS)
+            if progress is not None:
+                progress(world.engine.now, until)
         epochs = log.finish(until)
     except BaseException:
         if recorder is not None:

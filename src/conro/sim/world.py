@@ -18,7 +18,6 @@ Timing:
   controllers read and set timers in local seconds.
 """
 
-import gc
 import heapq
 import random
 from array import array
@@ -382,17 +381,10 @@ class World:
     def run(self, until):
         """Process every event up to and including time `until`."""
         # The loop makes no reference cycles, while a collection would traverse every
-        # module's state again and again: pause the cyclic collector meanwhile, and move
-        # what exists so far out of its sight (freeze), so that the collections that run
-        # between calls stay cheap too.  Garbage made here is freed by reference counting;
-        # release() hands the world back to the collector when it is no longer needed.
-        gc.freeze()
+        # module's state again and again: the cyclic collector is paused meanwhile and
+        # left as it was found (garbage made here is freed by reference counting).
         with gc_paused():
             return self._run(until)
-
-    def release(self):
-        """Let the cyclic collector see this world again (call when done with it)."""
-        gc.unfreeze()
 
     def _run(self, until):
         eng = self.engine
