@@ -4,6 +4,8 @@ The numbering itself is owned by conro.core.ports (the controller uses the numbe
 this module only adds the letter-level view that users, links and observers use.
 """
 
+from typing import NamedTuple
+
 from conro.core.ports import CONNECTORS, FEMALE, MALES, NAMES, B, F, L, R, index, is_male
 from conro.model.errors import ConfigurationError
 from conro.model.names import check_module_name
@@ -52,25 +54,22 @@ def is_male_letter(text):
     return is_male(index(check_letter(text)))
 
 
-class Port(tuple):
+class _PortFields(NamedTuple):
+    module: str
+    connector: str  # the letter
+
+
+class Port(_PortFields):
     """One connector of one named module, e.g. Port('m1', 'f'), written 'm1.f'.
 
-    A tuple so that ports are cheap, immutable, hashable and sortable.
+    A named tuple so that ports are cheap, immutable, hashable and sortable; the subclass
+    checks the fields (a NamedTuple class cannot define __new__ itself).
     """
 
     __slots__ = ()
 
     def __new__(cls, module, connector):
         return tuple.__new__(cls, (check_module_name(module), check_letter(connector)))
-
-    @property
-    def module(self):
-        return self[0]
-
-    @property
-    def connector(self):
-        """The connector letter."""
-        return self[1]
 
     @property
     def index(self):

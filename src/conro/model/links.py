@@ -6,6 +6,8 @@ Storing it that way makes each physical link have exactly one representation, an
 canonical text is written male end first: "m1.f-m2.b".
 """
 
+from typing import NamedTuple
+
 from conro.core.ports import NAMES
 from conro.model.connectors import FEMALE_LETTER, LETTERS, MALE_LETTERS, Port
 from conro.model.errors import ConfigurationError
@@ -16,11 +18,18 @@ _RULE = (
 )
 
 
-class Link(tuple):
+class _LinkFields(NamedTuple):
+    male_module: str
+    male_connector: str  # letter of the male connector: 'l', 'r' or 'f'
+    female_module: str
+
+
+class Link(_LinkFields):
     """An immutable link: (male module, male connector letter, female module).
 
-    A tuple subclass: cheap (a robot may have a million links), hashable, and usable as
-    a dict key.  Build one from text with `parse_link`.
+    A named tuple: cheap (a robot may have a million links), hashable, and usable as a
+    dict key; the subclass checks the fields (a NamedTuple class cannot define __new__
+    itself).  Build one from text with `parse_link`.
     """
 
     __slots__ = ()
@@ -44,22 +53,9 @@ class Link(tuple):
         return tuple.__new__(cls, (male_module, male_connector, female_module))
 
     @property
-    def male_module(self):
-        return self[0]
-
-    @property
-    def male_connector(self):
-        """Letter of the male connector: 'l', 'r' or 'f'."""
-        return self[1]
-
-    @property
     def male_index(self):
         """Connector number of the male end (conro.core.ports numbering)."""
         return NAMES.index(self[1])
-
-    @property
-    def female_module(self):
-        return self[2]
 
     @property
     def male(self):
