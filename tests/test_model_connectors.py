@@ -1,5 +1,7 @@
 """Connector letters, the female/male rule and ports."""
 
+import pickle
+
 import pytest
 
 from conro.core import ports
@@ -33,6 +35,18 @@ def test_port():
     assert not Port("m2", "b").is_male
     assert parse_port("m1.f") == p
     assert hash(p) == hash(Port("m1", "f"))
+
+
+def test_a_port_is_a_named_tuple_that_checks_and_pickles():
+    p = Port("m1", "f")
+    assert p._fields == ("module", "connector") and p._asdict() == {
+        "module": "m1",
+        "connector": "f",
+    }
+    assert sorted([Port("m2", "b"), p, Port("m1", "b")]) == [Port("m1", "b"), p, Port("m2", "b")]
+    assert pickle.loads(pickle.dumps(p)) == p
+    with pytest.raises(ConfigurationError, match="unknown connector"):
+        Port("m1", "x")
 
 
 @pytest.mark.parametrize(

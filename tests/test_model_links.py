@@ -1,5 +1,7 @@
 """The link notation: parsing, canonical form, and every refusal naming the link."""
 
+import pickle
+
 import pytest
 
 from conro.model.errors import ConfigurationError
@@ -26,6 +28,8 @@ def test_link_is_a_small_immutable_value():
         link.end_at("zz")
     assert repr(link) == "Link('s1.l-L1.b')"
     assert parse_link(link) is link
+    assert link._fields == ("male_module", "male_connector", "female_module")
+    assert pickle.loads(pickle.dumps(link)) == link
 
 
 @pytest.mark.parametrize(
