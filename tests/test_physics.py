@@ -552,3 +552,43 @@ def test_results_repeat_byte_for_byte_in_separate_processes():
         for _ in range(2)
     ]
     assert runs[0] == runs[1] and b'"displacement_m"' in runs[0]
+
+
+@pytest.mark.parametrize(
+    "overrides, said",
+    [
+        ({"bogus": 1.0, "timestep": -1.0}, "unknown physics parameter 'bogus'"),
+        ({"timestep": -1.0, "bogus": 1.0}, "physics parameter 'timestep' must be a positive"),
+        ({"friction": True}, "physics parameter 'friction' must be a positive number"),
+        ({"friction": "0.5"}, "physics parameter 'friction' must be a positive number"),
+        ({"timestep": 0.003}, "'control_period' must be a whole number of timesteps (0.008 s"),
+    ],
+)
+def test_a_module_model_refuses_with_one_plain_sentence(overrides, said):
+    from conro.physics.model import ModuleModel
+
+    with pytest.raises(ValueError) as e:
+        ModuleModel(**overrides)
+    assert said in str(e.value) and "\n" not in str(e.value) and "pydantic" not in str(e.value)
+
+
+def test_a_module_model_is_its_table_and_cannot_be_changed():
+    from conro.physics.model import DEFAULTS, ModuleModel
+
+    mm = ModuleModel(servo_kp=3)
+    assert mm.values == dict(DEFAULTS, servo_kp=3.0) and list(mm.values) == list(DEFAULTS)
+    assert mm.servo_kp == 3.0 and isinstance(mm.servo_kp, float) and mm.substeps == 2
+    with pytest.raises(ValueError):
+        mm.servo_kp = 4.0
+    with pytest.raises(AttributeError):
+        mm.bogus  # noqa: B018
+
+
+def test_cli_names_the_file_the_key_and_the_reason_for_a_bad_physics_parameter(tmp_path, capsys):
+    sc = scenario("snake:2")
+    sc["physics"]["servo_kp"] = -2
+    path = tmp_path / "s.yaml"
+    path.write_text(json.dumps(sc))
+    assert main(["run", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert "s.yaml" in err and "physics.servo_kp" in err and "must be a positive number" in err
