@@ -592,3 +592,20 @@ def test_cli_names_the_file_the_key_and_the_reason_for_a_bad_physics_parameter(t
     assert main(["run", str(path)]) == 2
     err = capsys.readouterr().err
     assert "s.yaml" in err and "physics.servo_kp" in err and "must be a positive number" in err
+
+
+def test_the_model_is_built_with_mjspec_as_the_table_says():
+    from conro.physics.mjcf import build_spec, weld
+    from conro.physics.model import ModuleModel
+
+    mm = ModuleModel(servo_kp=4.0, joint_range=50.0)
+    spec = build_spec(mm, [((0.0, 0.0, 0.022), 0.0), None], 2)
+    assert isinstance(spec, mujoco.MjSpec)
+    m = spec.compile()
+    assert (m.nbody, m.nu, m.neq, m.nexclude) == (1 + 3 * 2, 2 * 2, 3 * 2, 2)
+    assert m.opt.timestep == mm.timestep and m.body("mod1l").pos[0] > 0  # the joints' link
+    ranges = [m.joint(f"mod{k}{j}").range for k in (0, 1) for j in "py"]
+    assert np.allclose(ranges, [-math.radians(50), math.radians(50)], atol=1e-6)
+    assert (m.actuator_gainprm[:, 0] == 4.0).all() and (m.actuator_biasprm[:, 1] == -4.0).all()
+    assert not m.eq_active0.any() and (m.eq_data[m.equality(weld(0, 1)).id, :3] == 0).all()
+    assert m.body("mod1").pos[0] >= 50  # the second module is parked

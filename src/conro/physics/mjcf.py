@@ -1,5 +1,6 @@
 """The MuJoCo model of a robot: every module that the run can ever have, a floor, servos,
-and one weld per male connector (switched on and retargeted at run time).
+and one weld per male connector (switched on and retargeted at run time).  Built with
+MjSpec, MuJoCo's model-editing API that mirrors MJCF element for element.
 
 Modules collide with the floor and with each other (so that pieces cannot pass through
 one another), but a module's halves do not collide with each other.  Each half's box is
@@ -9,9 +10,12 @@ neighbours, whose connectors sit exactly together, do not touch.
 
 import math
 
+import mujoco
+
 from ..core.ports import MALES
 from .geometry import front_offset, yaw_quat
 
+BOX, PLANE = mujoco.mjtGeom.mjGEOM_BOX, mujoco.mjtGeom.mjGEOM_PLANE
 PARK = 50.0  # modules that are not (or no longer) in the robot wait out here
 
 
@@ -32,87 +36,94 @@ def weld(k, c):
     return f"w{k}_{c}"
 
 
-def _v(*xs):
-    return " ".join(f"{x:.6g}" for x in xs)
+def _g(*xs):
+    """Numbers to 6 significant digits, as the MJCF text this builder replaced wrote them:
+    the compiled model stays bit for bit what it was (a rolling ring's path changes with
+    the 7th digit of the joint range), and so does every physics result."""
+    return [float(f"{x:.6g}") for x in xs]
 
 
-def build_xml(mm, poses, count):
-    """MJCF text for `count` modules; `poses[k]` is (position, yaw) or None (parked)."""
+def build_spec(mm, poses, count):
+    """The MuJoCo model of `count` modules, as an MjSpec (compile() gives the MjModel);
+    `poses[k]` is (position, yaw) or None (parked)."""
     hl, w, h = mm.half_length, mm.width, mm.height
     cl = mm.clearance
-    box = _v(hl / 2 - cl, w / 2 - cl, h / 2)
-    rng = math.radians(mm.joint_range)
-    ts = mm.timestep
-    stiff = _v(2 * ts, 1)
-    out = [
-        '<mujoco model="conro">',
-        '<compiler angle="radian" autolimits="true"/>',
-        f'<option timestep="{ts:.6g}" integrator="implicitfast" cone="elliptic"/>',
-        '<visual><global offwidth="1280" offheight="720"/><quality shadowsize="0"/>'
-        '<headlight ambient=".45 .45 .45" diffuse=".6 .6 .6"/></visual>',
-        "<asset>",
-        '<texture name="grid" type="2d" builtin="checker" width="256" height="256"'
-        ' rgb1=".82 .84 .86" rgb2=".72 .74 .77"/>',
-        '<material name="floor" texture="grid" texrepeat="10 10"/>',
-        '<material name="back" rgba=".15 .35 .7 1"/>',
-        '<material name="front" rgba=".95 .6 .15 1"/>',
-        '<material name="joint" rgba=".2 .2 .2 1"/>',
-        "</asset>",
-        "<default>",
-        f'<geom contype="1" conaffinity="3" friction="{mm.friction:.6g} 0.005 0.0001"'
-        f' solref="{stiff}"/>',
-        f'<joint armature="{mm.armature:.6g}" damping="{mm.joint_damping:.6g}"'
-        f' range="{-rng:.6g} {rng:.6g}"/>',
-        "</default>",
-        "<worldbody>",
-        '<geom name="floor" type="plane" size="0 0 1" material="floor" contype="2"'
-        ' conaffinity="1"/>',
-    ]
-    jx = front_offset(mm)[0]
+    box = _g(hl / 2 - cl, w / 2 - cl, h / 2)
+    rng = _g(-math.radians(mm.joint_range), math.radians(mm.joint_range))
+    stiff = _g(2 * mm.timestep, 1)  # the stiffest solref the timestep allows
+    (half_mass,) = _g(mm.half_mass)
+    spec = mujoco.MjSpec()
+    spec.modelname = "conro"
+    spec.compiler.degree = False
+    spec.compiler.autolimits = True
+    (spec.option.timestep,) = _g(mm.timestep)
+    spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
+    spec.option.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
+    _look(spec)
+    geom, joint = spec.default.geom, spec.default.joint
+    geom.contype, geom.conaffinity = 1, 3  # modules touch the floor (2) and each other (1)
+    geom.friction = _g(mm.friction, 0.005, 0.0001)
+    geom.solref = stiff
+    (joint.armature,) = _g(mm.armature)
+    joint.damping = _g(mm.joint_damping, 0, 0)  # linear damping only (the polynomial's first)
+    joint.range = rng
+    spec.worldbody.add_geom(
+        name="floor", type=PLANE, size=[0, 0, 1], material="floor", contype=2, conaffinity=1
+    )
+    jx = _g(front_offset(mm)[0], 0, 0)
     for k in range(count):
-        pose = poses[k]
-        if pose is None:
-            pos, yaw = park_position(mm, k), 0.0
-        else:
-            pos, yaw = pose
-        out += [
-            f'<body name="{body(k)}" pos="{_v(*pos)}" quat="{_v(*yaw_quat(yaw))}">',
-            "<freejoint/>",
-            f'<geom type="box" size="{box}" mass="{mm.half_mass:.6g}" material="back"/>',
-            f'<body name="{body(k)}l" pos="{_v(jx, 0, 0)}">',
-            f'<joint name="{body(k)}p" axis="0 -1 0"/>',
-            f'<geom type="box" size="{_v(mm.joint_gap / 2, w / 4, h / 4)}"'
-            f' mass="{mm.link_mass:.6g}" material="joint" contype="0" conaffinity="0"/>',
-            f'<body name="{front(k)}">',
-            f'<joint name="{body(k)}y" axis="0 0 1"/>',
-            f'<geom type="box" pos="{_v(mm.joint_gap / 2 + hl / 2, 0, 0)}"'
-            f' size="{box}" mass="{mm.half_mass:.6g}" material="front"/>',
-            "</body></body></body>",
-        ]
-    out.append("</worldbody>")
-    out.append("<contact>")
-    for k in range(count):
-        out.append(f'<exclude body1="{body(k)}" body2="{front(k)}"/>')
-    out.append("</contact>")
-    out.append("<actuator>")
-    force = _v(-mm.servo_torque, mm.servo_torque)
+        pos, yaw = poses[k] if poses[k] is not None else (park_position(mm, k), 0.0)
+        back = spec.worldbody.add_body(name=body(k), pos=_g(*pos), quat=_g(*yaw_quat(yaw)))
+        back.add_freejoint()
+        back.add_geom(type=BOX, size=box, mass=half_mass, material="back")
+        link = back.add_body(name=body(k) + "l", pos=jx)
+        link.add_joint(name=body(k) + "p", axis=[0, -1, 0])
+        link.add_geom(
+            type=BOX, size=_g(mm.joint_gap / 2, w / 4, h / 4), mass=_g(mm.link_mass)[0],
+            material="joint", contype=0, conaffinity=0,
+        )  # fmt: skip
+        half = link.add_body(name=front(k))
+        half.add_joint(name=body(k) + "y", axis=[0, 0, 1])
+        half.add_geom(
+            type=BOX, pos=_g(mm.joint_gap / 2 + hl / 2, 0, 0), size=box, mass=half_mass,
+            material="front",
+        )  # fmt: skip
+    for k in range(count):  # a module's own halves do not collide
+        spec.add_exclude(bodyname1=body(k), bodyname2=front(k))
+    kp, kv = _g(mm.servo_kp, mm.servo_kv)
     for k in range(count):
         for j in ("p", "y"):
-            out.append(
-                f'<position joint="{body(k)}{j}" kp="{mm.servo_kp:.6g}" kv="{mm.servo_kv:.6g}"'
-                f' ctrlrange="{-rng:.6g} {rng:.6g}" forcerange="{force}"/>'
-            )
-    out.append("</actuator>")
-    out.append("<equality>")
+            servo = spec.add_actuator(
+                target=body(k) + j, trntype=mujoco.mjtTrn.mjTRN_JOINT, ctrlrange=rng,
+                forcerange=_g(-mm.servo_torque, mm.servo_torque),
+            )  # fmt: skip
+            servo.set_to_position(kp=kp, kv=kv)
     for k in range(count):
-        for c in MALES:
-            out.append(
-                f'<weld name="{weld(k, c)}" body1="{front(k)}" active="false"'
-                f' solref="{stiff}" solimp="0.99 0.999 0.001 0.5 2"/>'
-            )
-    out.append("</equality>")
-    out.append("</mujoco>")
-    return "\n".join(out)
+        for c in MALES:  # to the world until a dock retargets it (world.py)
+            eq = spec.add_equality(
+                name=weld(k, c), type=mujoco.mjtEq.mjEQ_WELD, objtype=mujoco.mjtObj.mjOBJ_BODY,
+                name1=front(k), active=False, solref=stiff, solimp=[0.99, 0.999, 0.001, 0.5, 2],
+            )  # fmt: skip
+            eq.data[0:3] = 0  # the anchor at the body's origin, as in MJCF (MjSpec: 0 1 0)
+    return spec
 
 
-__all__ = ["PARK", "body", "build_xml", "front", "park_position", "weld"]
+def _look(spec):
+    """How a picture of the model looks: the offscreen buffer, light, floor and colours."""
+    spec.visual.global_.offwidth, spec.visual.global_.offheight = 1280, 720
+    spec.visual.quality.shadowsize = 0
+    spec.visual.headlight.ambient = [0.45, 0.45, 0.45]
+    spec.visual.headlight.diffuse = [0.6, 0.6, 0.6]
+    spec.add_texture(
+        name="grid", type=mujoco.mjtTexture.mjTEXTURE_2D,
+        builtin=mujoco.mjtBuiltin.mjBUILTIN_CHECKER, width=256, height=256,
+        rgb1=[0.82, 0.84, 0.86], rgb2=[0.72, 0.74, 0.77],
+    )  # fmt: skip
+    floor = spec.add_material(name="floor", texrepeat=[10, 10])
+    floor.textures[mujoco.mjtTextureRole.mjTEXROLE_RGB] = "grid"
+    spec.add_material(name="back", rgba=[0.15, 0.35, 0.7, 1])
+    spec.add_material(name="front", rgba=[0.95, 0.6, 0.15, 1])
+    spec.add_material(name="joint", rgba=[0.2, 0.2, 0.2, 1])
+
+
+__all__ = ["PARK", "body", "build_spec", "front", "park_position", "weld"]

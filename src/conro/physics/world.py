@@ -33,7 +33,7 @@ from .geometry import (
     standing_rings,
     yaw_quat,
 )
-from .mjcf import body, build_xml, front, park_position, weld
+from .mjcf import body, build_spec, front, park_position, weld
 from .model import ModuleModel
 from .motion import Motion
 
@@ -76,9 +76,7 @@ class PhysicsWorld(World):
         self.slot_of = {name: k for k, name in enumerate(every)}
         self._poses = poses = layout(mm, modules, links)
         self._rings, self._ring_pitch = standing_rings(mm, modules, links, poses)
-        self.m = m = mujoco.MjModel.from_xml_string(
-            build_xml(mm, [poses.get(name) for name in every], len(every))
-        )
+        self.m = m = build_spec(mm, [poses.get(name) for name in every], len(every)).compile()
         self.d = mujoco.MjData(m)
         n = len(every)
         self.back_id = np.array([m.body(body(k)).id for k in range(n)])
