@@ -17,6 +17,7 @@ from conro.core.ports import FEMALE, MALES, NAMES
 from conro.model._bulk import gc_paused
 from conro.model.connectors import check_letter
 from conro.model.errors import ConfigurationError
+from conro.model.graph import components
 from conro.model.links import Link, parse_link
 from conro.model.names import check_module_name
 
@@ -145,26 +146,11 @@ class Configuration:
     def components(self):
         """Connected components: a sorted list of sorted lists of module names."""
         slots = self._slots
-        seen = set()
-        result = []
-        for start in slots:
-            if start in seen:
-                continue
-            seen.add(start)
-            stack, comp = [start], []
-            while stack:
-                m = stack.pop()
-                comp.append(m)
-                for link in slots[m]:
-                    if link is not None:
-                        other = link[2] if link[0] == m else link[0]
-                        if other not in seen:
-                            seen.add(other)
-                            stack.append(other)
-            comp.sort()
-            result.append(comp)
-        result.sort()
-        return result
+
+        def neighbours(m):
+            return [link[2] if link[0] == m else link[0] for link in slots[m] if link is not None]
+
+        return sorted(sorted(comp) for comp in components(slots, neighbours))
 
     # -- helpers for hosts and observers -------------------------------------------
 

@@ -24,6 +24,7 @@ from ..kinematics.capture import meets
 from ..kinematics.collide import collisions, lowest_point
 from ..kinematics.fk import Poses, forward
 from ..kinematics.frames import flat_pose
+from ..model.graph import components
 from .approach import feasible
 from .ik import close_loops
 from .steps import Approach, Dock, Motion, Pose, Target, Undock
@@ -54,19 +55,7 @@ def pieces(modules, links):
     for a, _, b in links:
         adj[a].append(b)
         adj[b].append(a)
-    seen, out = set(), []
-    for m in modules:
-        if m in seen:
-            continue
-        comp, stack = {m}, [m]
-        while stack:
-            for n in adj[stack.pop()]:
-                if n not in comp:
-                    comp.add(n)
-                    stack.append(n)
-        seen |= comp
-        out.append(comp)
-    return out
+    return [set(comp) for comp in components(modules, adj.__getitem__)]
 
 
 def piece_of(modules, links, m):

@@ -16,6 +16,7 @@ Pure geometry: no drawing library.  The epoch pictures (plots.py) and the HTML r
 import math
 from dataclasses import dataclass, field
 
+from ..model.graph import components
 from .names import natural, natural_key
 
 _TURN = {"f": 0, "l": 90, "r": -90}  # a male connector's direction, from the heading
@@ -66,21 +67,10 @@ def _adjacency(modules, links):
 
 
 def _components(modules, at):
-    seen, out = set(), []
-    for start in natural(modules):
-        if start in seen:
-            continue
-        comp, stack = [], [start]
-        seen.add(start)
-        while stack:
-            m = stack.pop()
-            comp.append(m)
-            for _c, other, _oc in at[m]:
-                if other not in seen:
-                    seen.add(other)
-                    stack.append(other)
-        out.append(natural(comp))
-    return out
+    def neighbours(m):
+        return (other for _c, other, _oc in at[m])
+
+    return [natural(comp) for comp in components(natural(modules), neighbours)]
 
 
 def _root(comp, at):

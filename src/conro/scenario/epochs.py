@@ -11,29 +11,22 @@ observer has this global view; the controllers never do.
 from ..core.negotiation import DONE
 from ..core.ports import NAMES
 from ..core.tasks import task_name
+from ..model import graph
 
 
 def components(world):
     """Sorted lists of names of the connected components of live modules."""
     alive, present, peer, names = world.alive, world.present, world.peer, world.names
-    seen = set()
-    out = []
-    for i in range(len(names)):
-        if i in seen or not (alive[i] and present[i]):
-            continue
-        stack, comp = [i], []
-        seen.add(i)
-        while stack:
-            j = stack.pop()
-            comp.append(j)
-            for c in range(4):
-                q = peer[j * 4 + c]
-                if q >= 0:
-                    k = q >> 2
-                    if k not in seen and alive[k] and present[k]:
-                        seen.add(k)
-                        stack.append(k)
-        out.append(sorted(comp, key=lambda k: names[k]))
+
+    def live(k):
+        return alive[k] and present[k]
+
+    def neighbours(j):
+        ends = (peer[j * 4 + c] for c in range(4))
+        return [q >> 2 for q in ends if q >= 0 and live(q >> 2)]
+
+    live_ones = (i for i in range(len(names)) if live(i))
+    out = [sorted(comp, key=lambda k: names[k]) for comp in graph.components(live_ones, neighbours)]
     out.sort(key=lambda comp: [names[k] for k in comp])
     return out
 

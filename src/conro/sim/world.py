@@ -28,6 +28,7 @@ from ..core.controller import Controller
 from ..core.registry import TICK_KEY as TICK
 from ..core.rng import derive_seed
 from ..model._bulk import gc_paused
+from ..model.graph import component
 from .engine import Engine
 from .observer import Observer
 
@@ -304,17 +305,8 @@ class World:
     def piece(self, i):
         """Module numbers joined to module i by present links, dead ones included (a
         failed module's latches still hold); epochs.components is the live view."""
-        seen = {i}
-        stack = [i]
         peer = self.peer
-        while stack:
-            j = stack.pop()
-            for c in range(4):
-                q = peer[j * 4 + c]
-                if q >= 0 and (q >> 2) not in seen:
-                    seen.add(q >> 2)
-                    stack.append(q >> 2)
-        return seen
+        return component(i, lambda j: [q >> 2 for q in peer[j * 4 : j * 4 + 4] if q >= 0])
 
     def motion(self, comp, start, end, converged_at):
         """Result fields on how a component (module numbers) moved from start to end."""
