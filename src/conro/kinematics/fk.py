@@ -10,11 +10,11 @@ Links are (male module, male connector, female module), the connector a number
 """
 
 import math
-from collections import deque
 
 import numpy as np
 
 from ..core.ports import B, index
+from ..model.graph import loops, spanning_tree
 from .frames import connector_frame, invert, joint_transform, mate_transform
 
 
@@ -82,10 +82,12 @@ def forward(mm, links, angles, roots, poses=None):
         a, c, b = norm_link(link)
         adj.setdefault(a, []).append((a, c, b))
         adj.setdefault(b, []).append((a, c, b))
-    used = set()
     joint = {}
     mates = {c: mate_transform(mm, c) for c in (1, 2, 3)}
     unmates = {c: invert(t) for c, t in mates.items()}
+
+    def edges(here):
+        return ((link, link[2] if link[0] == here else link[0]) for link in adj.get(here, ()))
 
     def jt(m):
         if m not in joint:
@@ -96,26 +98,19 @@ def forward(mm, links, angles, roots, poses=None):
     for root, pose in roots.items():
         if root in out.back:
             continue
+        # modules placed before (other roots, or poses=) stay put: links to them close loops
+        order, via = spanning_tree(root, edges, known=out.back)
         out.back[root] = pose
         out.front[root] = pose @ jt(root)
-        queue = deque([root])
-        while queue:
-            here = queue.popleft()
-            for link in adj.get(here, ()):
-                if link in used:
-                    continue
-                used.add(link)
-                a, c, b = link
-                if a == here and b not in out.back:
-                    out.back[b] = out.front[a] @ mates[c]
-                    out.front[b] = out.back[b] @ jt(b)
-                    queue.append(b)
-                elif b == here and a not in out.back:
-                    out.front[a] = out.back[b] @ unmates[c]
-                    out.back[a] = out.front[a] @ invert(jt(a))
-                    queue.append(a)
-                else:
-                    out.loops.append(link)
+        for m in order[1:]:
+            a, c, b = via[m][1]
+            if m == b:  # m hangs on a's male connector c
+                out.back[b] = out.front[a] @ mates[c]
+                out.front[b] = out.back[b] @ jt(b)
+            else:  # m holds the parent b on its connector c
+                out.front[a] = out.back[b] @ unmates[c]
+                out.back[a] = out.front[a] @ invert(jt(a))
+        out.loops += loops(order, edges, via)
     return out
 
 

@@ -1,8 +1,9 @@
-"""The one walk over a graph that the configuration, the simulator, the observer, the
-planner and the pictures share: connected components, given a neighbours function.
+"""The walks over a graph that the configuration, the hosts, the observer, the planner
+and the pictures share: connected components (given a neighbours function), and the
+breadth-first spanning tree every layout of a piece is built on (given its edges).
 
-Iterative (a snake of a million modules is a path of a million), and it marks a node
-when it is first reached, so that each node is pushed once.
+Iterative (a snake of a million modules is a path of a million), and a node is marked
+when it is first reached, so that each node is visited once.
 """
 
 
@@ -31,4 +32,32 @@ def component(start, neighbours):
     return set(next(components((start,), neighbours)))
 
 
-__all__ = ["component", "components"]
+def spanning_tree(root, edges, known=()):
+    """Breadth-first spanning tree from `root`: (order, via), `order` the nodes as they were
+    reached and `via[n]` the (parent, edge) n was reached by (None for the root);
+    edges(n) iterates over n's (edge, other end), in the order they are to be tried.
+    Nodes in `known` count as reached already (an edge to one closes a loop)."""
+    via = {root: None}
+    order = [root]
+    for here in order:  # the list grows as it is read: a queue
+        for edge, other in edges(here):
+            if other not in via and other not in known:
+                via[other] = (here, edge)
+                order.append(other)
+    return order, via
+
+
+def loops(order, edges, via):
+    """The edges outside the spanning tree (order, via), each once, in the order the walk
+    met them; an edge must be the same value seen from either end (a link, say)."""
+    done = {v[1] for v in via.values() if v is not None}
+    out = []
+    for here in order:
+        for edge, _ in edges(here):
+            if edge not in done:
+                done.add(edge)
+                out.append(edge)
+    return out
+
+
+__all__ = ["component", "components", "loops", "spanning_tree"]

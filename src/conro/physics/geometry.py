@@ -8,6 +8,7 @@ import numpy as np
 
 from ..core.ports import B, F
 from ..kinematics.frames import connector_frame, front_offset, mate_pose, rot_z
+from ..model.graph import spanning_tree
 
 
 def yaw_quat(yaw):
@@ -44,22 +45,21 @@ def layout(mm, modules, links):
         if root in poses:
             continue
         poses[root] = (np.array([0.0, 0.0, z]), 0.0)
-        order = [root]
-        for here in order:
+
+        def edges(here):
+            return (((c, male), other) for c, other, male in sorted(adj[here], key=lambda e: e[:2]))
+
+        order, via = spanning_tree(root, edges)
+        for other in order[1:]:
+            here, (c, male) = via[other]
             pos, yaw = poses[here]
-            for c, other, male in sorted(adj[here], key=lambda e: (e[0], e[1])):
-                if other in poses:
-                    continue
-                if male:  # other hangs on our connector c
-                    off, turn = mate_pose(mm, c)
-                    off = front_offset(mm) + off
-                    poses[other] = (pos + rot_z(yaw) @ off, yaw + turn)
-                else:  # we hang on other's connector c: invert the same transform
-                    off, turn = mate_pose(mm, c)
-                    off = front_offset(mm) + off
-                    oyaw = yaw - turn
-                    poses[other] = (pos - rot_z(oyaw) @ off, oyaw)
-                order.append(other)
+            off, turn = mate_pose(mm, c)
+            off = front_offset(mm) + off
+            if male:  # other hangs on our connector c
+                poses[other] = (pos + rot_z(yaw) @ off, yaw + turn)
+            else:  # we hang on other's connector c: invert the same transform
+                oyaw = yaw - turn
+                poses[other] = (pos - rot_z(oyaw) @ off, oyaw)
         # shift the component so that it starts beside the previous ones
         ys = [poses[m][0][1] for m in order]
         shift = y_next - min(ys)

@@ -6,9 +6,8 @@ or is the anchor), or else its back half and what hangs on its back connector, t
 way round.  That is all the inverse kinematics needs for an exact Jacobian.
 """
 
-from collections import deque
-
 from ..core.ports import B
+from ..model.graph import loops, spanning_tree
 
 
 class Tree:
@@ -18,26 +17,14 @@ class Tree:
             a, _, b = link
             adj.setdefault(a, []).append(link)
             adj.setdefault(b, []).append(link)
+
+        def edges(here):
+            return ((x, x[2] if x[0] == here else x[0]) for x in sorted(adj.get(here, ()), key=str))
+
         self.anchor = anchor
-        self.order = [anchor]
-        self.via = {anchor: None}  # module -> (parent, link) it was reached by
-        self.loops = []
-        used = set()
-        queue = deque([anchor])
-        while queue:
-            here = queue.popleft()
-            for link in sorted(adj.get(here, ()), key=str):
-                if link in used:
-                    continue
-                used.add(link)
-                a, _, b = link
-                other = b if a == here else a
-                if other in self.via:
-                    self.loops.append(link)
-                    continue
-                self.via[other] = (here, link)
-                self.order.append(other)
-                queue.append(other)
+        # via: module -> (parent, link) it was reached by
+        self.order, self.via = spanning_tree(anchor, edges)
+        self.loops = loops(self.order, edges, self.via)
         self.modules = set(self.order)
         below = {m: {m} for m in self.order}
         for m in reversed(self.order[1:]):

@@ -16,7 +16,7 @@ Pure geometry: no drawing library.  The epoch pictures (plots.py) and the HTML r
 import math
 from dataclasses import dataclass, field
 
-from ..model.graph import components
+from ..model.graph import components, spanning_tree
 from .names import natural, natural_key
 
 _TURN = {"f": 0, "l": 90, "r": -90}  # a male connector's direction, from the heading
@@ -84,15 +84,9 @@ def _root(comp, at):
 def _tree(comp, at, root):
     """Breadth-first spanning tree from root: ({module: (parent, parent's connector, my
     connector)}, the modules in order, the links outside the tree (module, c, other, oc))."""
-    parent = {root: None}
-    order = [root]
-    used = set()
-    for m in order:
-        for c, other, oc in at[m]:
-            if other not in parent:
-                parent[other] = (m, c, oc)
-                order.append(other)
-                used.add(frozenset(((m, c), (other, oc))))
+    order, via = spanning_tree(root, lambda m: (((c, oc), other) for c, other, oc in at[m]))
+    parent = {m: None if v is None else (v[0], *v[1]) for m, v in via.items()}
+    used = {frozenset(((e[0], e[1]), (m, e[2]))) for m, e in parent.items() if e is not None}
     closing, seen = [], set(used)
     for m in order:
         for c, other, oc in at[m]:
