@@ -100,3 +100,18 @@ def test_after_each_change_settles_every_view_equals_the_true_links(case):
         t += 2 * P + 0.01
         world.run(t)
         assert views_match(world) == [], f"after {link}"
+
+
+def test_events_enter_the_heap_only_through_engine_at():
+    from pathlib import Path
+
+    import conro
+
+    root = Path(conro.__file__).parent
+    pushes = [
+        p.relative_to(root).as_posix()
+        for host in ("sim", "physics", "scenario")
+        for p in (root / host).glob("*.py")
+        if "heappush" in p.read_text() or "eng.seq" in p.read_text()
+    ]
+    assert pushes == ["sim/engine.py"]

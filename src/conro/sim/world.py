@@ -228,8 +228,7 @@ class World:
         eng = self.engine
         for op, a, b in acts:
             if op == _TIMER:
-                eng.seq += 1
-                heapq.heappush(eng.heap, (t + b / self.rate[i], eng.seq, EV_TIMER, i, a, None))
+                eng.at(t + b / self.rate[i], EV_TIMER, i, a)
             elif op == _LINE:
                 # A handshake edge is seen by the neighbour at the same instant (its polling
                 # delay is part of T3).  It waits in a first-in first-out queue until the
@@ -327,10 +326,8 @@ class World:
             self.frames_lost += 1
             self.obs.frame_lost(start, i, c)
             return
-        eng = self.engine
-        eng.seq += 1
         arrive = start + self.p.frame_time(len(frame))
-        heapq.heappush(eng.heap, (arrive, eng.seq, EV_FRAME, q >> 2, q & 3, (i * 4 + c, frame)))
+        self.engine.at(arrive, EV_FRAME, q >> 2, q & 3, (i * 4 + c, frame))
 
     def _drain(self, t):
         """Deliver the handshake edges raised at time t, in the order they were raised."""
@@ -382,7 +379,7 @@ class World:
         eng = self.engine
         heap = eng.heap
         pop = heapq.heappop
-        push = heapq.heappush
+        at = eng.at
         ctl = self.ctl
         rate = self.rate
         alive = self.alive
@@ -413,8 +410,7 @@ class World:
                 else:
                     for op, x, y in acts:
                         if op == _TIMER:
-                            eng.seq += 1
-                            push(heap, (t + y / rate[i], eng.seq, EV_TIMER, i, x, None))
+                            at(t + y / rate[i], EV_TIMER, i, x)
                             continue
                         base = i * 4
                         loss = self.loss
