@@ -55,3 +55,40 @@ def test_a_run_leaves_the_collector_as_it_was(enabled):
         assert gc.get_freeze_count() == frozen
     finally:
         (gc.enable if was else gc.disable)()
+
+
+def _headless_run(tmp_path, code):
+    """Run `code` in a fresh interpreter on a machine without a display or MUJOCO_GL."""
+    env = {k: v for k, v in os.environ.items() if k not in ("MUJOCO_GL", "DISPLAY")}
+    env["PYTHONPATH"] = str(SRC)
+    return subprocess.run(
+        [sys.executable, "-c", code], env=env, cwd=tmp_path, capture_output=True, text=True,
+        timeout=300,
+    )  # fmt: skip
+
+
+SHORT = (
+    "{'name': 'v', 'robot': 'snake:2', 'until': 1.0,"
+    " 'physics': {'timestep': 0.008, 'control_period': 0.016}}"
+)
+
+
+def test_a_video_renders_without_a_display_when_nobody_chose_a_backend(tmp_path):
+    pytest.importorskip("mujoco")
+    code = f"from conro.scenario import run_scenario; run_scenario({SHORT}, video='v.gif')"
+    run = _headless_run(tmp_path, code)
+    assert run.returncode == 0, run.stderr
+    assert (tmp_path / "v.gif").stat().st_size > 1000
+
+
+def test_mujoco_imported_first_without_a_backend_is_told_how_to_choose_one(tmp_path):
+    pytest.importorskip("mujoco")
+    code = (
+        "import mujoco\nfrom conro.scenario import run_scenario\n"
+        "from conro.physics.errors import RenderError\n"
+        f"try:\n    run_scenario({SHORT}, video='v.gif')\n"
+        "except RenderError as e:\n    print(e)"
+    )
+    run = _headless_run(tmp_path, code)
+    assert "set MUJOCO_GL=egl (or osmesa) before mujoco is first imported" in run.stdout
+    assert not (tmp_path / "v.gif").exists()
