@@ -6,11 +6,11 @@ or is the anchor), or else its back half and what hangs on its back connector, t
 way round.  That is all the inverse kinematics needs for an exact Jacobian.
 """
 
-from collections import deque
-from collections.abc import Iterable
+from collections.abc import Iterable, Iterator
 
 from ..core.ports import B
 from ..kinematics.fk import Link
+from ..model.graph import loops, spanning_tree
 
 Half = tuple[str, str]  # (module, "back" | "front")
 
@@ -22,27 +22,14 @@ class Tree:
             a, _, b = link
             adj.setdefault(a, []).append(link)
             adj.setdefault(b, []).append(link)
+
+        def edges(here: str) -> Iterator[tuple[Link, str]]:
+            return ((x, x[2] if x[0] == here else x[0]) for x in sorted(adj.get(here, ()), key=str))
+
         self.anchor = anchor
-        self.order = [anchor]
-        # module -> (parent, link) it was reached by
-        self.via: dict[str, tuple[str, Link] | None] = {anchor: None}
-        self.loops: list[Link] = []
-        used: set[Link] = set()
-        queue = deque([anchor])
-        while queue:
-            here = queue.popleft()
-            for link in sorted(adj.get(here, ()), key=str):
-                if link in used:
-                    continue
-                used.add(link)
-                a, _, b = link
-                other = b if a == here else a
-                if other in self.via:
-                    self.loops.append(link)
-                    continue
-                self.via[other] = (here, link)
-                self.order.append(other)
-                queue.append(other)
+        # via: module -> (parent, link) it was reached by
+        self.order, self.via = spanning_tree(anchor, edges)
+        self.loops = loops(self.order, edges, self.via)
         self.modules = set(self.order)
         below = {m: {m} for m in self.order}
         for m in reversed(self.order[1:]):

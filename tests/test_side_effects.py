@@ -1,0 +1,94 @@
+"""Importing conro changes nothing in the process, and a run leaves the garbage
+collector as it found it."""
+
+import gc
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from conro.sim.build import make_world
+
+SRC = Path(__file__).resolve().parent.parent / "src"
+
+
+def _environ_after(code, **env):
+    """os.environ (as JSON) in a fresh interpreter that ran `code`, without MUJOCO_GL."""
+    clean = {k: v for k, v in os.environ.items() if k not in ("MUJOCO_GL", "DISPLAY")}
+    clean.update(PYTHONPATH=str(SRC), **env)
+    out = subprocess.run(
+        [sys.executable, "-c", f"{code}\nimport json, os; print(json.dumps(dict(os.environ)))"],
+        env=clean, capture_output=True, text=True, check=True,
+    )  # fmt: skip
+    return clean, json.loads(out.stdout.splitlines()[-1])
+
+
+@pytest.mark.parametrize(
+    "code", ["import conro.physics", "import conro.physics.world", "import conro.physics.video"]
+)
+def test_importing_the_physics_leaves_the_environment_alone(code):
+    pytest.importorskip("mujoco")
+    before, after = _environ_after(code)
+    assert after == before
+
+
+def test_egl_is_asked_for_only_before_mujoco_is_imported_and_a_users_choice_stands():
+    pytest.importorskip("mujoco")
+    ask = "from conro.physics.gl import prefer_headless_gl; prefer_headless_gl()"
+    assert _environ_after(ask)[1]["MUJOCO_GL"] == "egl"
+    assert "MUJOCO_GL" not in _environ_after(f"import mujoco\n{ask}")[1]
+    assert _environ_after(ask, MUJOCO_GL="osmesa")[1]["MUJOCO_GL"] == "osmesa"
+
+
+@pytest.mark.parametrize("enabled", [True, False])
+def test_a_run_leaves_the_collector_as_it_was(enabled):
+    world = make_world("quadruped", seed=1)
+    was = gc.isenabled()
+    (gc.enable if enabled else gc.disable)()
+    try:
+        frozen = gc.get_freeze_count()
+        world.run(3.0)
+        assert gc.isenabled() is enabled
+        assert gc.get_freeze_count() == frozen
+    finally:
+        (gc.enable if was else gc.disable)()
+
+
+def _headless_run(tmp_path, code):
+    """Run `code` in a fresh interpreter on a machine without a display or MUJOCO_GL."""
+    env = {k: v for k, v in os.environ.items() if k not in ("MUJOCO_GL", "DISPLAY")}
+    env["PYTHONPATH"] = str(SRC)
+    return subprocess.run(
+        [sys.executable, "-c", code], env=env, cwd=tmp_path, capture_output=True, text=True,
+        timeout=300,
+    )  # fmt: skip
+
+
+SHORT = (
+    "{'name': 'v', 'robot': 'snake:2', 'until': 1.0,"
+    " 'physics': {'timestep': 0.008, 'control_period': 0.016}}"
+)
+
+
+def test_a_video_renders_without_a_display_when_nobody_chose_a_backend(tmp_path):
+    pytest.importorskip("mujoco")
+    code = f"from conro.scenario import run_scenario; run_scenario({SHORT}, video='v.gif')"
+    run = _headless_run(tmp_path, code)
+    assert run.returncode == 0, run.stderr
+    assert (tmp_path / "v.gif").stat().st_size > 1000
+
+
+def test_mujoco_imported_first_without_a_backend_is_told_how_to_choose_one(tmp_path):
+    pytest.importorskip("mujoco")
+    code = (
+        "import mujoco\nfrom conro.scenario import run_scenario\n"
+        "from conro.physics.errors import RenderError\n"
+        f"try:\n    run_scenario({SHORT}, video='v.gif')\n"
+        "except RenderError as e:\n    print(e)"
+    )
+    run = _headless_run(tmp_path, code)
+    assert "set MUJOCO_GL=egl (or osmesa) before mujoco is first imported" in run.stdout
+    assert not (tmp_path / "v.gif").exists()
