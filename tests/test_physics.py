@@ -552,3 +552,60 @@ def test_results_repeat_byte_for_byte_in_separate_processes():
         for _ in range(2)
     ]
     assert runs[0] == runs[1] and b'"displacement_m"' in runs[0]
+
+
+@pytest.mark.parametrize(
+    "overrides, said",
+    [
+        ({"bogus": 1.0, "timestep": -1.0}, "unknown physics parameter 'bogus'"),
+        ({"timestep": -1.0, "bogus": 1.0}, "physics parameter 'timestep' must be a positive"),
+        ({"friction": True}, "physics parameter 'friction' must be a positive number"),
+        ({"friction": "0.5"}, "physics parameter 'friction' must be a positive number"),
+        ({"timestep": 0.003}, "'control_period' must be a whole number of timesteps (0.008 s"),
+    ],
+)
+def test_a_module_model_refuses_with_one_plain_sentence(overrides, said):
+    from conro.physics.model import ModuleModel
+
+    with pytest.raises(ValueError) as e:
+        ModuleModel(**overrides)
+    assert said in str(e.value) and "\n" not in str(e.value) and "pydantic" not in str(e.value)
+
+
+def test_a_module_model_is_its_table_and_cannot_be_changed():
+    from conro.physics.model import DEFAULTS, ModuleModel
+
+    mm = ModuleModel(servo_kp=3)
+    assert mm.values == dict(DEFAULTS, servo_kp=3.0) and list(mm.values) == list(DEFAULTS)
+    assert mm.servo_kp == 3.0 and isinstance(mm.servo_kp, float) and mm.substeps == 2
+    with pytest.raises(ValueError):
+        mm.servo_kp = 4.0
+    with pytest.raises(AttributeError):
+        mm.bogus  # noqa: B018
+
+
+def test_cli_names_the_file_the_key_and_the_reason_for_a_bad_physics_parameter(tmp_path, capsys):
+    sc = scenario("snake:2")
+    sc["physics"]["servo_kp"] = -2
+    path = tmp_path / "s.yaml"
+    path.write_text(json.dumps(sc))
+    assert main(["run", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert "s.yaml" in err and "physics.servo_kp" in err and "must be a positive number" in err
+
+
+def test_the_model_is_built_with_mjspec_as_the_table_says():
+    from conro.physics.mjcf import build_spec, weld
+    from conro.physics.model import ModuleModel
+
+    mm = ModuleModel(servo_kp=4.0, joint_range=50.0)
+    spec = build_spec(mm, [((0.0, 0.0, 0.022), 0.0), None], 2)
+    assert isinstance(spec, mujoco.MjSpec)
+    m = spec.compile()
+    assert (m.nbody, m.nu, m.neq, m.nexclude) == (1 + 3 * 2, 2 * 2, 3 * 2, 2)
+    assert m.opt.timestep == mm.timestep and m.body("mod1l").pos[0] > 0  # the joints' link
+    ranges = [m.joint(f"mod{k}{j}").range for k in (0, 1) for j in "py"]
+    assert np.allclose(ranges, [-math.radians(50), math.radians(50)], atol=1e-6)
+    assert (m.actuator_gainprm[:, 0] == 4.0).all() and (m.actuator_biasprm[:, 1] == -4.0).all()
+    assert not m.eq_active0.any() and (m.eq_data[m.equality(weld(0, 1)).id, :3] == 0).all()
+    assert m.body("mod1").pos[0] >= 50  # the second module is parked

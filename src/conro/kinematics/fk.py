@@ -10,12 +10,13 @@ Links are (male module, male connector, female module), the connector a number
 """
 
 import math
-from collections import deque
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Iterable, Iterator, Mapping, Sequence
+from typing import cast
 
 import numpy as np
 
 from ..core.ports import B, index
+from ..model.graph import loops, spanning_tree
 from .frames import (
     ConnectorPose,
     Dimensions,
@@ -102,10 +103,12 @@ def forward(
         a, c, b = norm_link(link)
         adj.setdefault(a, []).append((a, c, b))
         adj.setdefault(b, []).append((a, c, b))
-    used: set[Link] = set()
     joint: dict[str, Transform] = {}
     mates = {c: mate_transform(mm, c) for c in (1, 2, 3)}
     unmates = {c: invert(t) for c, t in mates.items()}
+
+    def edges(here: str) -> Iterator[tuple[Link, str]]:
+        return ((link, link[2] if link[0] == here else link[0]) for link in adj.get(here, ()))
 
     def jt(m: str) -> Transform:
         if m not in joint:
@@ -116,26 +119,19 @@ def forward(
     for root, pose in roots.items():
         if root in out.back:
             continue
+        # modules placed before (other roots, or poses=) stay put: links to them close loops
+        order, via = spanning_tree(root, edges, known=out.back)
         out.back[root] = pose
         out.front[root] = pose @ jt(root)
-        queue = deque([root])
-        while queue:
-            here = queue.popleft()
-            for link in adj.get(here, ()):
-                if link in used:
-                    continue
-                used.add(link)
-                a, c, b = link
-                if a == here and b not in out.back:
-                    out.back[b] = out.front[a] @ mates[c]
-                    out.front[b] = out.back[b] @ jt(b)
-                    queue.append(b)
-                elif b == here and a not in out.back:
-                    out.front[a] = out.back[b] @ unmates[c]
-                    out.back[a] = out.front[a] @ invert(jt(a))
-                    queue.append(a)
-                else:
-                    out.loops.append(link)
+        for m in order[1:]:
+            a, c, b = cast(tuple[str, Link], via[m])[1]  # only the root has no parent
+            if m == b:  # m hangs on a's male connector c
+                out.back[b] = out.front[a] @ mates[c]
+                out.front[b] = out.back[b] @ jt(b)
+            else:  # m holds the parent b on its connector c
+                out.front[a] = out.back[b] @ unmates[c]
+                out.back[a] = out.front[a] @ invert(jt(a))
+        out.loops += loops(order, edges, via)
     return out
 
 

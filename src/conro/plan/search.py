@@ -27,6 +27,7 @@ from ..kinematics.collide import collisions, lowest_point
 from ..kinematics.fk import Link, Poses, forward
 from ..kinematics.frames import flat_pose
 from ..model.configuration import Configuration
+from ..model.graph import components
 from ..physics.model import ModuleModel
 from .approach import feasible
 from .ik import Joint, close_loops
@@ -62,20 +63,7 @@ def pieces(modules: Iterable[str], links: Iterable[Link]) -> list[set[str]]:
     for a, _, b in links:
         adj[a].append(b)
         adj[b].append(a)
-    seen: set[str] = set()
-    out: list[set[str]] = []
-    for m in modules:
-        if m in seen:
-            continue
-        comp, stack = {m}, [m]
-        while stack:
-            for n in adj[stack.pop()]:
-                if n not in comp:
-                    comp.add(n)
-                    stack.append(n)
-        seen |= comp
-        out.append(comp)
-    return out
+    return [set(comp) for comp in components(modules, adj.__getitem__)]
 
 
 def piece_of(modules: Iterable[str], links: Iterable[Link], m: str) -> set[str]:

@@ -14,10 +14,11 @@ Pure geometry: no drawing library.  The epoch pictures (plots.py) and the HTML r
 """
 
 import math
-from collections.abc import Callable, Iterable, Sequence
+from collections.abc import Callable, Iterable, Iterator, Sequence
 from dataclasses import dataclass, field
 from typing import cast
 
+from ..model.graph import components, spanning_tree
 from .names import natural, natural_key
 
 _TURN = {"f": 0, "l": 90, "r": -90}  # a male connector's direction, from the heading
@@ -76,23 +77,10 @@ def _adjacency(modules: Iterable[str], links: Iterable[LetterLink]) -> Adjacency
 
 
 def _components(modules: Iterable[str], at: Adjacency) -> list[list[str]]:
-    seen: set[str] = set()
-    out = []
-    for start in natural(modules):
-        if start in seen:
-            continue
-        comp: list[str] = []
-        stack = [start]
-        seen.add(start)
-        while stack:
-            m = stack.pop()
-            comp.append(m)
-            for _c, other, _oc in at[m]:
-                if other not in seen:
-                    seen.add(other)
-                    stack.append(other)
-        out.append(natural(comp))
-    return out
+    def neighbours(m: str) -> Iterator[str]:
+        return (other for _c, other, _oc in at[m])
+
+    return [natural(comp) for comp in components(natural(modules), neighbours)]
 
 
 def _root(comp: Sequence[str], at: Adjacency) -> str:
@@ -108,15 +96,9 @@ def _tree(
 ) -> tuple[Parent, list[str], list[tuple[str, str, str, str]]]:
     """Breadth-first spanning tree from root: ({module: (parent, parent's connector, my
     connector)}, the modules in order, the links outside the tree (module, c, other, oc))."""
-    parent: Parent = {root: None}
-    order = [root]
-    used: set[frozenset[tuple[str, str]]] = set()
-    for m in order:
-        for c, other, oc in at[m]:
-            if other not in parent:
-                parent[other] = (m, c, oc)
-                order.append(other)
-                used.add(frozenset(((m, c), (other, oc))))
+    order, via = spanning_tree(root, lambda m: (((c, oc), other) for c, other, oc in at[m]))
+    parent: Parent = {m: None if v is None else (v[0], *v[1]) for m, v in via.items()}
+    used = {frozenset(((e[0], e[1]), (m, e[2]))) for m, e in parent.items() if e is not None}
     closing: list[tuple[str, str, str, str]] = []
     seen = set(used)
     for m in order:

@@ -18,7 +18,6 @@ Timing:
   controllers read and set timers in local seconds.
 """
 
-import gc
 import heapq
 import random
 from array import array
@@ -33,6 +32,7 @@ from ..core.registry import TICK_KEY as TICK
 from ..core.rng import derive_seed
 from ..core.rules import RuleTable
 from ..model._bulk import gc_paused
+from ..model.graph import component
 from .engine import Engine
 from .observer import Observer
 
@@ -246,8 +246,7 @@ class World:
         eng = self.engine
         for op, a, b in acts:
             if op == _TIMER:
-                eng.seq += 1
-                heapq.heappush(eng.heap, (t + b / self.rate[i], eng.seq, EV_TIMER, i, a, None))
+                eng.at(t + b / self.rate[i], EV_TIMER, i, a)
             elif op == _LINE:
                 # A handshake edge is seen by the neighbour at the same instant (its polling
                 # delay is part of T3).  It waits in a first-in first-out queue until the
@@ -323,17 +322,8 @@ class World:
     def piece(self, i: int) -> set[int]:
         """Module numbers joined to module i by present links, dead ones included (a
         failed module's latches still hold); epochs.components is the live view."""
-        seen = {i}
-        stack = [i]
         peer = self.peer
-        while stack:
-            j = stack.pop()
-            for c in range(4):
-                q = peer[j * 4 + c]
-                if q >= 0 and (q >> 2) not in seen:
-                    seen.add(q >> 2)
-                    stack.append(q >> 2)
-        return seen
+        return component(i, lambda j: [q >> 2 for q in peer[j * 4 : j * 4 + 4] if q >= 0])
 
     def motion(
         self, comp: Collection[int], start: float, end: float, converged_at: float | None
@@ -356,10 +346,8 @@ class World:
             self.frames_lost += 1
             self.obs.frame_lost(start, i, c)
             return
-        eng = self.engine
-        eng.seq += 1
         arrive = start + self.p.frame_time(len(frame))
-        heapq.heappush(eng.heap, (arrive, eng.seq, EV_FRAME, q >> 2, q & 3, (i * 4 + c, frame)))
+        self.engine.at(arrive, EV_FRAME, q >> 2, q & 3, (i * 4 + c, frame))
 
     def _drain(self, t: float) -> None:
         """Deliver the handshake edges raised at time t, in the order they were raised."""
@@ -402,23 +390,16 @@ class World:
     def run(self, until: float) -> int:
         """Process every event up to and including time `until`."""
         # The loop makes no reference cycles, while a collection would traverse every
-        # module's state again and again: pause the cyclic collector meanwhile, and move
-        # what exists so far out of its sight (freeze), so that the collections that run
-        # between calls stay cheap too.  Garbage made here is freed by reference counting;
-        # release() hands the world back to the collector when it is no longer needed.
-        gc.freeze()
+        # module's state again and again: the cyclic collector is paused meanwhile and
+        # left as it was found (garbage made here is freed by reference counting).
         with gc_paused():
             return self._run(until)
-
-    def release(self) -> None:
-        """Let the cyclic collector see this world again (call when done with it)."""
-        gc.unfreeze()
 
     def _run(self, until: float) -> int:
         eng = self.engine
         heap = eng.heap
         pop = heapq.heappop
-        push = heapq.heappush
+        at = eng.at
         ctl = self.ctl
         rate = self.rate
         alive = self.alive
@@ -449,8 +430,7 @@ class World:
                 else:
                     for op, x, y in acts:
                         if op == _TIMER:
-                            eng.seq += 1
-                            push(heap, (t + y / rate[i], eng.seq, EV_TIMER, i, x, None))
+                            at(t + y / rate[i], EV_TIMER, i, x)
                             continue
                         base = i * 4
                         loss = self.loss
