@@ -43,7 +43,7 @@ from .messages import (
     encode_start,
     encode_sync,
 )
-from .ports import B, F
+from .ports import MASK_COUNT, B, F
 from .registry import K_ECHO, K_EXPLORE, K_START, K_SYNC, SLOT_SYNC, next_token, timer_key
 from .shape import (
     G_BUTTERFLY,
@@ -141,7 +141,6 @@ WHY = {
     "replay": "answer every EXPLORE heard, the best first",
 }
 
-_BITS = (0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4)  # popcount of a connector mask
 _NO_ROLE = (ROLE_NONE, 0, 0, 0)
 
 # What we know of each neighbour (Negotiation.remote[c]): its connector on the link (bits
@@ -413,7 +412,7 @@ class Negotiation:
         spine_behind = mask >> B & 1 and _spine_f(self.remote[B])  # a spine module's f
         lat, half, spine, piece = own_counts(mask, spine_behind)
         acc[_MODULES] += 1
-        acc[_ENDS] += _BITS[mask]
+        acc[_ENDS] += MASK_COUNT[mask]
         acc[_LATERAL] += lat
         acc[_SPINES] += spine
         acc[_PIECES] += piece

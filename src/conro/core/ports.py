@@ -14,6 +14,8 @@ CONNECTORS = (B, L, R, F)
 NAMES = "blrf"  # NAMES[c] is the letter of connector c
 FEMALE = B
 MALES = (L, R, F)
+# How many connectors a 4-bit connector mask holds (bit c is connector c).
+MASK_COUNT = (0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4)
 
 
 def name(c):

@@ -30,12 +30,12 @@ connector): a new signature on an active connector is a hot swap, reported at th
 from array import array
 
 from .actions import NOTE, PROBE, TIMER
+from .ports import MASK_COUNT
 from .registry import TICK_KEY
 
 NEVER = -1.0e30
 NO_SIG = 0  # signatures are 4..65535 (codes 1..16383); 0: none heard on the connector yet
 _NONE = ()
-_BITS = (0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4)  # popcount of a connector mask
 
 # -- one connector's machine ------------------------------------------------------------------
 INACTIVE = 0  # no neighbour known
@@ -316,7 +316,7 @@ class Prober:
         from it."""
         # Pulses that arrived: one per active connector and pulse spacing, less those lost.
         p = self.p
-        expected = (now - self.since) / p.tick * _BITS[self.topo]
+        expected = (now - self.since) / p.tick * MASK_COUNT[self.topo]
         if expected > p.forget_after:  # forget slowly: loss may change
             self.since = now - (now - self.since) * 0.5
             self.lost >>= 1
