@@ -312,3 +312,63 @@ def test_the_controller_keeps_each_joints_position_apart():
     assert (ctl.pitch, ctl.yaw) == (40, 200)
     ctl.move_joint(joints.PITCH, 40, out)  # already there: no action
     assert len(out) == 2
+
+
+def test_the_busy_mask_has_a_bit_for_each_connector_in_a_handshake():
+    from conro.core.link import Link
+
+    for states in (
+        (1, 0, 0, 0),
+        (0, 1, 0, 0),
+        (0, 0, 1, 0),
+        (0, 0, 0, 1),
+        (0, 1, 1, 1),
+        (1, 1, 1, 1),
+    ):
+        link = Link(None, LinkParams(), (4, 5, 6, 7), rng.Rng(1))
+        for c, busy in enumerate(states):
+            link.b[c] = 2 if busy else 0  # any state but IDLE is busy
+        assert link.busy_mask() == sum(1 << c for c, busy in enumerate(states) if busy)
+
+
+def test_a_frame_without_payload_fresh_bit_or_signature_defaults_to_none_of_them():
+    assert wire.encode_frame(5, 1) == wire.encode_frame(5, 1, b"", 0, 0)
+    assert wire.decode_frame(wire.encode_frame(5, 1)) == (5, 1, 0, 0, b"")
+
+
+def test_the_generator_seeds_with_zero_by_default():
+    a, b = rng.Rng(), rng.Rng(0)
+    assert [a.next32() for _ in range(4)] == [b.next32() for _ in range(4)]
+
+
+def test_an_unknown_connector_letter_is_refused_by_name():
+    with pytest.raises(ValueError, match=r"unknown connector 'x' \(expected one of b, l, r, f\)"):
+        ports.index("x")
+
+
+def test_bad_link_parameters_say_what_is_wrong_and_the_lead_defaults_to_two_seconds():
+    with pytest.raises(ValueError, match=r"loss must be in \[0, 1\)"):
+        LinkParams(loss=1.0)
+    assert LinkParams().max_lead == 2.0
+    assert LinkParams(baud=1).baud == 1  # slow, but a link
+
+
+def test_a_modules_pulse_code_is_drawn_first_from_its_seed_in_1_to_16383():
+    from conro.core.controller import Controller
+
+    for seed in range(1, 40):
+        code = Controller(seed, LinkParams()).prober.sigs[0] >> 2
+        assert code == 1 + rng.Rng(seed).next32() % 16383
+
+
+def test_no_pulse_leaves_a_connector_whose_link_is_mid_handshake():
+    from conro.core.actions import PROBE
+    from conro.core.controller import Controller
+    from conro.core.registry import TICK_KEY
+
+    ctl = Controller(1, LinkParams())
+    ctl.start(0.0)
+    ctl.send_message(0.1, ports.F, 2, b"x", [])  # F raises its line: a handshake begins
+    acts = ctl.on_timer(LinkParams().tick, TICK_KEY)
+    ((mask, _),) = [(a, b) for op, a, b in acts if op == PROBE]
+    assert mask == 0b1111 & ~(1 << ports.F)

@@ -209,3 +209,19 @@ def test_a_plan_travels_to_the_module_that_acts_and_its_outcome_comes_back():
     m1, m2 = world.controller("m1"), world.controller("m2")
     assert m1.sent >= 3 and m2.received >= 3 and m2.sent >= 3 and m1.received >= 3
     assert m1.topology == 0 and m2.neg.total == 2  # m1 alone; m2 and m3 agreed as two
+
+
+def test_a_plan_step_never_confirmed_fails_at_its_deadline_and_hands_over():
+    # m2 fails just before m1's plan asks it to act: nobody confirms the step.
+    from conro.core.plan import DO_UNDOCK
+    from conro.core.tasks import task_code
+
+    world = make_world("snake:2", params=P, seed=1, observer=Observer(frames=True))
+    world.schedule(T0 - 0.01, "fail", "m2")
+    task = make_task("reconfigure", 1) + ((((3,), 0, DO_UNDOCK),), task_code("move"))
+    world.schedule(T0, "task", ("m1", task))
+    world.run(T0 + P.step_timeout + 1.0)
+    (failed,) = events(world, "plan_failed")
+    assert failed["m"] == "m1" and failed["t"] == pytest.approx(T0 + P.step_timeout)
+    assert events(world, "plan_done") == [] and events(world, "undock") == []
+    assert world.controller("m1").neg.task == task_code("move")  # `then` taken up alone
