@@ -10,7 +10,7 @@ from conro.core.controller import Controller
 from conro.core.joints import PITCH, YAW
 from conro.core.params import LinkParams
 from conro.core.registry import SLOT_BEHAVIOUR, key_slot, key_token
-from conro.core.rules import ANY, hold_table
+from conro.core.rules import ANY, RuleTable, hold_table
 from conro.core.shape import GAIT_NAMES
 
 WAVE = ("wave", 2.0, (10, 20, 30, 40), (50,))  # 4 keyframes of 0.5 s
@@ -165,3 +165,46 @@ def test_a_constant_pose_is_commanded_once_and_sets_no_timer():
     assert joints.moves == [(PITCH, 5), (YAW, 7)]
     ((_, delay),) = timers(out)  # two keyframes: the next one comes at 0.5 s
     assert delay == pytest.approx(0.2)
+
+
+class Agreed:
+    """What behaviour_start reads of a finished negotiation."""
+
+    def __init__(self, task=1, gait=0, role=(0, 0, 0, 0), axial=2, total=8, ref=10.0, lead=0.5):
+        self.task, self.gait, self.role, self.axial, self.total = task, gait, role, axial, total
+        self.ref, self.lead = ref, lead
+
+
+def test_the_controller_runs_the_rule_it_selects_at_its_phase_from_the_reference_and_lead():
+    table = RuleTable(
+        GAIT_NAMES,
+        (("still", 1.0, (5,), (7,)), ("nod", 2.0, (10, 20), (30,)), ("sway", 1.0, (127,), (1, 2))),
+        (
+            (
+                1,
+                ANY,
+                ANY,
+                ANY,
+                0,
+                9,
+                1,
+                (0.0, 0.0, 0.0, 0.0, 0.0, 0.5),
+            ),  # move: phase from axial/total
+            (2, ANY, ANY, ANY, 0, 9, 0, (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)),  # stop: a constant pose
+            (3, ANY, ANY, ANY, 0, 9, 2, (0.25, 0.0, 0.0, 0.0, 0.0, 0.0)),
+        ),
+    )
+    ctl = Controller(1, LinkParams(), table)
+    out = []
+    ctl.behaviour_start(0.0, Agreed(), out)
+    assert [b for op, a, b in out if op == A.NOTE and a == "behaviour"] == [(1, 0.125, 10.5)]
+    assert [(k, d) for k, d in timers(out)] and ctl.runner.state == WAITING  # until 10.5
+    out = []
+    ctl.behaviour_start(0.0, Agreed(task=2), out)  # a constant pose: at once, no runner
+    assert [b for op, a, b in out if op == A.NOTE and a == "behaviour"] == [(0, 0.0, 0.0)]
+    assert (A.JOINT, PITCH, 5) in out and (A.JOINT, YAW, 7) in out and timers(out) == []
+    assert ctl.runner.state == STOPPED
+    out = []
+    ctl.behaviour_start(0.0, Agreed(task=3), out)  # one pitch, two yaw frames: a cycle
+    assert [b for op, a, b in out if op == A.NOTE and a == "behaviour"] == [(2, 0.25, 10.5)]
+    assert ctl.runner.state == WAITING

@@ -456,3 +456,20 @@ def test_the_trees_heard_are_answered_best_key_first_whatever_the_connectors_say
     ctl.settled = True
     neg.replay_heard(0.1, [])
     assert neg.parent == B and neg.key == (0, 1, 1, 9)
+
+
+def test_a_user_shape_rule_names_the_gait_of_counts_the_built_in_verdict_holds():
+    from conro.core.rules import ANY, RuleTable
+
+    hold = hold_table(GAIT_NAMES)
+    for shape, gait in (
+        ((2, 1, ANY, ANY, G_CATERPILLAR), G_CATERPILLAR),  # two modules, one link
+        ((ANY, 1, ANY, ANY, G_ROLLING), G_ROLLING),
+        ((3, ANY, ANY, ANY, G_CATERPILLAR), G_HOLD),  # three modules: no match
+        ((ANY, 2, ANY, ANY, G_CATERPILLAR), G_HOLD),
+    ):
+        neg, ctl = neg_with(1 << L)  # a module with one neighbour on its left
+        ctl.rules = RuleTable(GAIT_NAMES, hold.behaviours, hold.rules, (shape,))
+        neg.give(0.0, MOVE, 0, [])
+        neg.on_echo(0.1, L, neg.key, B, (1, 1, 0, 0, 0, 0), 0, (0, 0, 0, 0), [])
+        assert neg.total == 2 and neg.gait == gait, shape

@@ -316,3 +316,31 @@ def test_a_frame_received_from_a_suspect_neighbour_ends_the_suspicion():
     pr.received(1.0, F, out)  # the prober on its own: a frame is an answer too
     assert pr.suspect == 0 and pr.state(F) == 1
     assert pr.last_ev[F] == 1.0
+
+
+def test_evidence_exactly_at_the_silence_limit_still_counts_on_every_connector():
+    pr = Prober(P)
+    for c in (B, L, R, F):
+        pr.last_ev[c] = 0.0
+    seen, _ = pr.tick(pr.limit, 0)  # now − last evidence == the limit, to the bit
+    assert seen == 0b1111
+    seen, _ = pr.tick(pr.limit + 1e-9, 0)
+    assert seen == 0
+
+
+def test_a_gap_of_exactly_the_lossy_gap_counts_no_loss_and_a_longer_one_does():
+    pr = Prober(P)
+    pr.topo = 1 << F
+    pr.last_ev[F] = 0.0
+    pr.pulse(pr.lossy_gap, F, SIG)  # exactly the threshold: a pulse late, none lost
+    assert pr.lost == 0
+    pr.pulse(2 * pr.lossy_gap + 1e-9, F, SIG)
+    assert pr.lost == 1
+
+
+def test_the_estimate_halves_only_beyond_4096_expected_pulses():
+    pr = Prober(P)
+    pr.topo = 1 << F
+    pr.lost = 100
+    pr._reestimate(P.forget_after * P.tick)  # exactly forget_after expected: kept
+    assert pr.lost == 100 and pr.since == 0.0
