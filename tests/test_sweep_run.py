@@ -108,6 +108,9 @@ def ray_cluster(tmp_path):
     port = _free_port()
     ray = Path(sys.executable).parent / "ray"
     log = (tmp_path / "ray.log").open("w")
+    # Ray 2.61 starts a head only with an authentication token (its client finds the same
+    # one): make it if this machine has none yet, as `ray start` asks.
+    subprocess.run([ray, "get-auth-token", "--generate"], capture_output=True, check=True)
     head = subprocess.Popen(
         [ray, "start", "--head", "--block", "--num-cpus", "2", "--port", str(port)]
         + ["--node-ip-address", "127.0.0.1", "--include-dashboard", "false"]
