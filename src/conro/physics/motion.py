@@ -9,12 +9,12 @@ import numpy as np
 import numpy.typing as npt
 
 if TYPE_CHECKING:
-    from .world import PhysicsWorld
+    from .body import MujocoBody
 
 
 class Motion:
-    def __init__(self, world: "PhysicsWorld") -> None:
-        self.world = world
+    def __init__(self, body: "MujocoBody") -> None:
+        self.body = body  # what the samples are read from
         self.times: list[float] = []
         # per sample: every physics slot's centre of mass (n x 3)
         self.coms: list[npt.NDArray[np.float64]] = []
@@ -26,7 +26,7 @@ class Motion:
 
     def sample(self, t: float) -> None:
         """Record every module's centre of mass now (a sample at the same time is redone)."""
-        w = self.world
+        w = self.body
         com = w.d.subtree_com[w.back_id].copy()
         if self.times and self.times[-1] == t:
             self.coms[-1] = com
@@ -40,7 +40,7 @@ class Motion:
     ) -> dict[str, Any]:
         """displacement_m (horizontal, whole epoch), speed_cm_per_min (from the moment the
         component's gait converged, or the epoch's start), and the path [[t, x, y], ...]."""
-        w = self.world
+        w = self.body
         if self.times[-1] < w.t_phys:
             self.sample(w.t_phys)
         # Events are handled at the end of a control period, so the sample taken when an

@@ -25,7 +25,7 @@ def drive(
 ) -> None:
     """From `start` on, ramp the servo targets of `goal` {module: (pitch, yaw) radians}
     linearly over `over` seconds, and ignore the controllers' own joint commands."""
-    world._joint = lambda i, t, joint, step: None  # type: ignore[method-assign]
+    world.body.external_joints = True
     begin: dict[tuple[int, int], float] = {}
 
     def ramp(w: PhysicsWorld) -> None:
@@ -64,7 +64,7 @@ def planned_loop(
     world.run(start + motion.over + settle)
     i, c = world.index[dock.actor], index(dock.connector)
     j, cj = world.index[dock.to.module], index(dock.to.connector)
-    here, there = world._connector(i, c), world._connector(j, cj)
+    here, there = world.body.connector(i, c), world.body.connector(j, cj)
     gap = math.dist(here[0], there[0])
     world._dock(i, world.t_phys, c, True)  # the host's DOCK: the capture rule decides
     return world, gap, world.peer[i * 4 + c] == j * 4 + cj

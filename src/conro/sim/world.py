@@ -16,6 +16,9 @@ Timing:
 * a probing pulse is narrow: it arrives at once, unless `loss` drops it;
 * each module's clock runs at 1 + drift (drift uniform in ±drift_ppm, from the seed):
   controllers read and set timers in local seconds.
+
+What the modules' bodies do (joints, welds, docking reach, the host's own clock) is the
+world's `body` (sim/body.py): none in the simulator, MuJoCo's in the physics host.
 """
 
 import heapq
@@ -33,6 +36,7 @@ from ..core.rng import derive_seed
 from ..core.rules import RuleTable
 from ..model._bulk import gc_paused
 from ..model.graph import component
+from .body import Body, How, KinematicBody
 from .engine import Engine
 from .observer import Observer
 
@@ -66,9 +70,11 @@ class World:
         observer: Observer | None = None,
         boot_spread: float | None = None,
         rules: RuleTable | None = None,
+        body: Body | None = None,
     ) -> None:
         """`links` are (male module, male connector, female module, female connector);
-        `rules` is the decision-rule table every module holds (core.rules.RuleTable)."""
+        `rules` is the decision-rule table every module holds (core.rules.RuleTable);
+        `body` what the host adds (sim.body.Body; default: the simulator's, none)."""
         self.p = params
         self.rules = rules
         self.seed = seed
@@ -103,17 +109,21 @@ class World:
         self.pulses = 0  # probing pulses delivered (synchronously, not through the heap)
         # Modules boot at random moments within one pulse spacing, as after power-up.
         self.boot_spread = params.tick if boot_spread is None else boot_spread
+        self.body: Body = KinematicBody() if body is None else body
+        self.body.bind(self)
         for name in modules:
-            self._new_module(name, 0.0)
+            self._new_module(name, 0.0, start=True)
         for link in links:
-            self._attach(*link)
+            self._attach(*link, how="start")
+        self.body.built()
 
     # -- building ----------------------------------------------------------------------
-    def _new_module(self, name: str, t: float) -> int:
+    def _new_module(self, name: str, t: float, start: bool = False) -> int:
         old = self.index.get(name)
         if old is not None and self.present[old]:
             raise ValueError(f"module {name} already exists")
         i = len(self.names)
+        self.body.new_module(i, name, start)
         self.names.append(name)
         self.index[name] = i
         self.ctl.append(Controller(derive_seed(self.seed, i), self.p, self.rules))
@@ -133,12 +143,13 @@ class World:
             raise ValueError(f"module {name} does not exist")
         return i * 4 + c
 
-    def _attach(self, a: str, ca: int, b: str, cb: int) -> None:
+    def _attach(self, a: str, ca: int, b: str, cb: int, how: How = "hand") -> None:
         pa, pb = self._port(a, ca), self._port(b, cb)
         if self.peer[pa] >= 0 or self.peer[pb] >= 0:
             if self.peer[pa] == pb:
                 return  # already there (the modules docked it themselves)
             raise ValueError(f"connector already linked: {a}-{b}")
+        self.body.attach(*((pa, pb) if ca else (pb, pa)), how)
         self.peer[pa] = pb
         self.peer[pb] = pa
         # A line that is already High is seen by the new neighbour at once.
@@ -151,6 +162,7 @@ class World:
         pb = self.peer[pa]
         if pb < 0:
             return
+        self.body.detach(*((pa, pb) if pa & 3 else (pb, pa)))
         self.peer[pa] = -1
         self.peer[pb] = -1
         t = self.engine.now
@@ -240,6 +252,10 @@ class World:
         else:
             raise ValueError(f"unknown world event {what!r}")
         obs.world(t, what, arg)
+        if what == "remove":
+            self.body.remove(self.index[arg])
+        elif what == "fail":
+            self.body.fail(self.index[arg])
 
     # -- carrying out actions -------------------------------------------------------------
     def _do(self, i: int, t: float, acts: Iterable[Action]) -> None:
@@ -264,33 +280,19 @@ class World:
             elif op == _NOTE:
                 self.obs.note(t, i, a, b)
             elif op == _JOINT:
-                self._joint(i, t, a, b)
+                self.obs.joint(t, i, a, b)
+                self.body.joint(i, t, a, b)
             elif op == _DOCK or op == _UNDOCK:
                 self._dock(i, t, a, op == _DOCK)
         if self._edges and not self._draining:
             self._drain(t)
-
-    def _joint(self, i: int, t: float, joint: int, step: int) -> None:
-        """A JOINT action: the simulator has no bodies, so it is only observed."""
-        self.obs.joint(t, i, joint, step)
-
-    def _dock_partner(self, i: int, c: int) -> tuple[int, int] | None:
-        """(module, connector) that connector c of module i can dock with now, or None.
-
-        The simulator has no geometry: `contacts` (from a plan's `to:`) stands for the
-        docking guidance.  The physics host overrides this with a capture range."""
-        other = self.contacts.get((self.names[i], c))
-        if other is None:
-            return None
-        j = self.index.get(other[0])
-        return None if j is None else (j, other[1])
 
     def _dock(self, i: int, t: float, c: int, dock: bool) -> None:
         """Carry out a module's DOCK or UNDOCK on connector c; report after DOCK_TIME."""
         port = i * 4 + c
         if dock:
             ok = False
-            partner = self._dock_partner(i, c) if self.peer[port] < 0 else None
+            partner = self.body.dock_partner(i, c) if self.peer[port] < 0 else None
             if partner is not None:
                 j, cj = partner
                 if (
@@ -302,9 +304,9 @@ class World:
                     if self.before_change is not None:
                         self.before_change(self, t)
                     if c:
-                        self._dock_link(self.names[i], c, self.names[j], cj)
+                        self._attach(self.names[i], c, self.names[j], cj, "dock")
                     else:
-                        self._dock_link(self.names[j], cj, self.names[i], c)
+                        self._attach(self.names[j], cj, self.names[i], c, "dock")
                     ok = True
         else:
             ok = self.peer[port] >= 0
@@ -313,11 +315,6 @@ class World:
             self._detach_port(port)
         self.obs.note(t, i, "dock" if dock else "undock", (c, ok))
         self.engine.at(t + DOCK_TIME, EV_DOCK, i, c, ok)
-
-    def _dock_link(self, a: str, ca: int, b: str, cb: int) -> None:
-        """The link a module's own DOCK makes (a host with bodies makes it differently
-        from a scenario's attach)."""
-        self._attach(a, ca, b, cb)
 
     def piece(self, i: int) -> set[int]:
         """Module numbers joined to module i by present links, dead ones included (a
@@ -329,7 +326,7 @@ class World:
         self, comp: Collection[int], start: float, end: float, converged_at: float | None
     ) -> dict[str, Any]:
         """Result fields on how a component (module numbers) moved from start to end."""
-        return {"displacement_m": None}
+        return self.body.motion(comp, start, end, converged_at)
 
     def _send(self, i: int, t: float, c: int, frame: bytes | bytearray) -> None:
         self.frames_sent += 1
@@ -388,7 +385,11 @@ class World:
 
     # -- the loop ------------------------------------------------------------------------
     def run(self, until: float) -> int:
-        """Process every event up to and including time `until`."""
+        """Process every event up to and including time `until` (the body's clock may
+        take the run a little further: physics stops at a whole control period)."""
+        return self.body.run(until, self._events)
+
+    def _events(self, until: float) -> int:
         # The loop makes no reference cycles, while a collection would traverse every
         # module's state again and again: the cyclic collector is paused meanwhile and
         # left as it was found (garbage made here is freed by reference counting).
