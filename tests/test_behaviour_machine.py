@@ -208,3 +208,24 @@ def test_the_controller_runs_the_rule_it_selects_at_its_phase_from_the_reference
     ctl.behaviour_start(0.0, Agreed(task=3), out)  # one pitch, two yaw frames: a cycle
     assert [b for op, a, b in out if op == A.NOTE and a == "behaviour"] == [(2, 0.25, 10.5)]
     assert ctl.runner.state == WAITING
+
+
+def test_a_new_agreement_stops_the_old_behaviour_whose_timer_is_then_stale():
+    table = RuleTable(
+        GAIT_NAMES,
+        (("nod", 2.0, (10, 20), (30,)), ("sway", 1.0, (127,), (1, 2))),
+        (
+            (1, ANY, ANY, ANY, 0, 9, 0, (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)),
+            (3, ANY, ANY, ANY, 0, 9, 1, (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)),
+        ),
+    )
+    ctl = Controller(1, LinkParams(), table)
+    out = []
+    ctl.behaviour_start(0.0, Agreed(ref=0.0, lead=0.5), out)
+    ((old, _),) = timers(out)
+    runner = ctl.runner
+    out = []
+    ctl.behaviour_start(0.1, Agreed(task=3, ref=0.0, lead=0.5), out)
+    ((new, _),) = timers(out)
+    assert ctl.runner is runner and old != new  # one runner, its timer replaced
+    assert ctl.on_timer(0.5, old) == []  # the old behaviour's keyframe never comes

@@ -205,6 +205,7 @@ def test_a_rule_gives_its_behaviour_and_the_phase_of_its_formula():
     assert table.gait_for(0, 3, 2, 1, 0) == 1
     assert table.gait_for(0, 5, 2, 1, 0) == 1  # the second shape: links 2, spines 0
     assert table.gait_for(0, 5, 2, 1, 1) == 0
+    assert table.gait_for(0, 3, 5, 2, 1) == 0  # three modules, but two lateral links
     assert rules.RuleTable((), (), ()).select(1, 0, (0, 0, 0, 0), 0, 1) is None
     hold = rules.hold_table(("hold",))
     assert hold.select(3, 2, (1, 1, 5, 5), 7, 9) == (0, 0.0)
@@ -372,3 +373,61 @@ def test_no_pulse_leaves_a_connector_whose_link_is_mid_handshake():
     acts = ctl.on_timer(LinkParams().tick, TICK_KEY)
     ((mask, _),) = [(a, b) for op, a, b in acts if op == PROBE]
     assert mask == 0b1111 & ~(1 << ports.F)
+
+
+def test_a_spine_index_saturates_just_beyond_the_16_bit_range():
+    key = (1, 2, 3, 4)
+    for index, sent in ((32767, 32767), (32768, 32767), (-32768, -32768), (-32769, -32768)):
+        start = messages.encode_start(1, key, 6, 4, 3, 4, (1, 0, 0, index), 0, 0.0)
+        assert messages.decode_start(start)[6][3] == sent, index
+
+
+def test_a_task_is_of_priority_0_unless_given_and_a_bad_priority_is_named():
+    assert tasks.make_task("move") == tasks.make_task("move", 0) == (tasks.task_code("move"), 0)
+    too_high = tasks.PRIORITY_MAX + 1
+    with pytest.raises(ValueError, match=rf"^task priority {too_high} out of range$"):
+        tasks.make_task("move", too_high)
+
+
+def _unsettled():
+    from conro.core.controller import Controller
+
+    ctl = Controller(1, LinkParams())
+    ctl.start(0.0)
+    return ctl
+
+
+def test_of_two_tasks_before_settling_at_one_priority_the_later_waits():
+    from conro.core.actions import NOTE
+
+    ctl = _unsettled()
+    first, later = tasks.make_task("move", 1), tasks.make_task("stop", 1)
+    ctl.on_task(0.1, first)
+    acts = ctl.on_task(0.2, later)
+    assert (NOTE, "outranked", first) in acts and ctl.pending == later
+
+
+def test_notes_name_a_plan_task_by_its_code_and_priority_only():
+    from conro.core.actions import NOTE
+    from conro.core.plan import DO_DOCK
+
+    ctl = _unsettled()
+    plan_task = tasks.make_task("reconfigure", 0) + ((((), 0, DO_DOCK),), tasks.task_code("move"))
+    acts = ctl.on_task(0.1, plan_task)
+    assert acts[0] == (NOTE, "task", (tasks.task_code("reconfigure"), 0))
+    acts = ctl.on_task(0.2, tasks.make_task("move", 1))
+    assert (NOTE, "outranked", (tasks.task_code("reconfigure"), 0)) in acts
+
+
+def test_a_reconfigure_task_without_steps_starts_no_plan():
+    from conro.core.actions import NOTE
+    from conro.core.controller import Controller
+    from conro.core.registry import TICK_KEY
+
+    ctl = Controller(1, LinkParams())
+    ctl.start(0.0)
+    ctl.on_timer(LinkParams().tick, TICK_KEY)
+    ctl.on_timer(2 * LinkParams().tick, TICK_KEY)  # settled, alone
+    acts = ctl.on_task(1.0, tasks.make_task("reconfigure", 0) + ((), tasks.task_code("move")))
+    assert not [a for op, a, b in acts if op == NOTE and a.startswith("plan")]
+    assert ctl.plan is None

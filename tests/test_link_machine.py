@@ -9,6 +9,8 @@ from conro.core import actions as A
 from conro.core import link as L
 from conro.core.params import LinkParams
 from conro.core.ports import B, F
+from conro.core.ports import L as LEFT
+from conro.core.ports import R as RIGHT
 from conro.core.rng import Rng
 from conro.core.wire import MAX_FRAME, OVERHEAD, decode_frame, encode_frame
 
@@ -373,3 +375,30 @@ def test_answers_without_data_are_counted_on_their_own_connector():
     (key,) = [k for op, k, _ in out if op == A.TIMER]
     link.on_timer(0.1, F, key >> 3, [])
     assert link.b[L.RX_TRIES + F] == 1 and link.b[L.RX_TRIES + 0] == 0
+
+
+def test_copies_and_signatures_are_kept_per_connector():
+    for c in (LEFT, RIGHT, F):
+        link, owner = make()
+        _deliver(link, c, 0, 1, 7)
+        _deliver(link, c, 0, 1, 7)  # a copy on the same connector
+        assert owner.names().count("link_received") == 1, c
+        _deliver(link, c, 0, 1, 8)  # the same tag from another sender: new
+        assert owner.names().count("link_received") == 2, c
+
+
+def test_a_first_frame_after_the_senders_reset_is_new_though_its_sequence_bit_repeats():
+    link, owner = make()
+    _deliver(link, B, 1, 0, 7)
+    _deliver(link, B, 1, 1, 7)  # the sender found the link anew: fresh, its bit kept
+    assert owner.names().count("link_received") == 2
+
+
+def test_a_reset_of_one_connector_leaves_the_others_timers_alone():
+    link, owner = make()
+    link.send(0.0, LEFT, 9, b"x", [])  # LEFT waits for an answer under its T1 timer
+    token = link.h[LEFT]
+    link.reset(F, [])
+    assert link.h[LEFT] == token and link.h[L.RX_SIG + F] == 0
+    link.on_timer(P.t1, LEFT, token, [])  # LEFT's timer still fires: nobody answered
+    assert link.state(LEFT) == L.IDLE and ("link_absent", LEFT) in owner.calls

@@ -344,3 +344,11 @@ def test_the_estimate_halves_only_beyond_4096_expected_pulses():
     pr.lost = 100
     pr._reestimate(P.forget_after * P.tick)  # exactly forget_after expected: kept
     assert pr.lost == 100 and pr.since == 0.0
+
+
+def test_a_short_window_with_as_many_lost_as_expected_is_the_worst_loss():
+    pr = Prober(P)
+    pr.topo = 1 << F
+    pr.lost = 1
+    pr._reestimate(P.tick)  # one pulse expected, one lost
+    assert pr.misses == P.max_misses
