@@ -54,7 +54,9 @@ def build_parser():
 
     p = commands.add_parser("run", help="run a scenario file (simulator or physics)")
     p.add_argument(
-        "scenario", metavar="SCENARIO.yaml", help="a scenario file, or a shipped one's name"
+        "scenario",
+        metavar="SCENARIO.yaml",
+        help="a scenario file (YAML; JSON if it ends in .json), or a shipped one's name",
     )
     p.add_argument("--out", metavar="RESULT.json", help="write the result file (JSON)")
     p.add_argument("--check", action="store_true", help="exit 1 if an expect entry fails")

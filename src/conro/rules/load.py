@@ -17,7 +17,7 @@ from ..core.rules import ANY, RuleTable
 from ..core.shape import GAIT_NAMES, ROLE_NAMES
 from ..core.tasks import TASK_NAMES
 from .schema import RuleFile
-from .yaml_errors import yaml_problem
+from .yaml_errors import safe_load, yaml_problem
 
 SIDES = ("left", "right")
 _DEFAULT = "rules.yaml"
@@ -29,7 +29,7 @@ class RulesError(ValueError):
 
 def _parse(text, where):
     try:
-        data = yaml.safe_load(text)
+        data = safe_load(text)
     except yaml.YAMLError as e:
         raise RulesError(f"{where}: {yaml_problem(e)}") from None
     except (RecursionError, ValueError, OverflowError) as e:  # absurd nesting, bad scalars

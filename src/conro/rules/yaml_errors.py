@@ -1,4 +1,26 @@
-"""One-line messages for YAML syntax errors (rule files and scenario files)."""
+"""Reading YAML (scenario, rule and sweep files): fast, and its errors in one line."""
+
+import yaml
+
+# PyYAML's C parser (libyaml) reads a 100,000-module scenario about five times faster than
+# the pure-Python one; both build the same Python objects with the same SafeConstructor.
+_FAST = getattr(yaml, "CSafeLoader", None) if getattr(yaml, "__with_libyaml__", False) else None
+
+
+def safe_load(text):
+    """yaml.safe_load(text), through the C parser where PyYAML has it.
+
+    When the C parser refuses the text, the pure-Python parser reads it again: what it
+    says (the data, or its error with its line, column and reason) is the answer, so a bad
+    file is explained exactly as without libyaml and a file libyaml alone refuses (an
+    unknown %directive) still loads.  The error path pays the slow parser up to the error.
+    """
+    if _FAST is not None:
+        try:
+            return yaml.load(text, Loader=_FAST)
+        except yaml.YAMLError:
+            pass
+    return yaml.safe_load(text)
 
 
 def yaml_problem(e):

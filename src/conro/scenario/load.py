@@ -1,4 +1,4 @@
-"""Read a scenario (a path, a YAML string or a dict) and check everything before a run.
+"""Read a scenario (a YAML or JSON file, a YAML string or a dict) and check it all before a run.
 
 The pydantic models refuse unknown keys and wrong types; then the events are replayed, in
 time order, on the configuration, so that a link that breaks the rules or an event on a
@@ -6,6 +6,7 @@ module that does not exist at that time is refused too.  Every refusal is one
 ScenarioError naming the file, the key path and the reason.
 """
 
+import json
 from pathlib import Path
 
 import yaml
@@ -19,7 +20,7 @@ from ..model import ConfigurationError, configuration, parse_link
 from ..model.shapes import seeded
 from ..plan.steps import Approach, Dock, Motion, Pose, Target, Undock
 from ..rules import RulesError, default_rules, load_rules
-from ..rules.yaml_errors import yaml_problem
+from ..rules.yaml_errors import safe_load, yaml_problem
 from .errors import ScenarioError
 from .schema import Robot, Scenario
 
@@ -56,7 +57,7 @@ def _source(source):
     if isinstance(source, Path) or (
         isinstance(source, str)
         and "\n" not in source
-        and (source.endswith((".yaml", ".yml")) or Path(source).exists())
+        and (source.endswith((".yaml", ".yml", ".json")) or Path(source).exists())
     ):
         path = Path(source)
         try:
@@ -72,15 +73,37 @@ def _source(source):
         text, where, base = source, "<scenario>", Path.cwd()
     else:
         raise ScenarioError("<scenario>", "", "a scenario is a path, a YAML text or a dict")
-    try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as e:
-        raise ScenarioError(where, "", yaml_problem(e)) from None
-    except (RecursionError, ValueError, OverflowError) as e:  # absurd nesting, bad scalars
-        raise ScenarioError(where, "", f"not a readable YAML file ({type(e).__name__})") from None
+    if where.lower().endswith(".json"):
+        data = _json(where, text)
+    else:
+        try:
+            data = safe_load(text)
+        except yaml.YAMLError as e:
+            raise ScenarioError(where, "", yaml_problem(e)) from None
+        except (RecursionError, ValueError, OverflowError) as e:  # absurd nesting, bad scalars
+            raise ScenarioError(
+                where, "", f"not a readable YAML file ({type(e).__name__})"
+            ) from None
     if not isinstance(data, dict):
         raise ScenarioError(where, "", "a scenario is a mapping (name:, robot:, until:, ...)")
     return where, base, data
+
+
+def _refuse_constant(name):
+    raise ValueError(f"{name} is not a number a scenario takes")
+
+
+def _json(where, text):
+    """A .json scenario, read by the json module (the YAML parsers are many times slower
+    on a big robot).  NaN and Infinity, which JSON itself does not have, are refused."""
+    try:
+        return json.loads(text, parse_constant=_refuse_constant)
+    except json.JSONDecodeError as e:
+        raise ScenarioError(
+            where, "", f"not valid JSON at line {e.lineno}, column {e.colno}: {e.msg}"
+        ) from None
+    except (RecursionError, ValueError) as e:  # absurd nesting, NaN, huge integers
+        raise ScenarioError(where, "", f"not a readable JSON file ({e})") from None
 
 
 def load_scenario(source):

@@ -22,7 +22,7 @@ import yaml
 from pydantic import ValidationError
 
 from .. import __version__
-from ..rules.yaml_errors import yaml_problem
+from ..rules.yaml_errors import safe_load, yaml_problem
 from . import keys
 from .errors import SweepError
 from .schema import CASE, SweepFile
@@ -60,7 +60,7 @@ def _read_yaml(where, key, path, what):
             where, key, f"{shown}not UTF-8 text (byte {e.start}: {e.reason})"
         ) from None
     try:
-        return yaml.safe_load(text)
+        return safe_load(text)
     except yaml.YAMLError as e:
         raise SweepError(where, key, shown + yaml_problem(e)) from None
     except (RecursionError, ValueError, OverflowError) as e:  # absurd nesting, bad scalars
