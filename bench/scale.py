@@ -1,0 +1,259 @@
+"""Benchmark: `conro run` on random trees of 10,000 to 1,000,000 modules (issue: performance).
+
+For each size, a random tree (`conro.model.random_shapes.random_tree`, seed 1) is written
+out as an explicit scenario file (every module and link, as a user's big robot would be)
+in a temporary folder, and the CLI runs it in a fresh process, twice: with a `move` task
+at m1 at power-up (t = 0, until 12) and once probing has settled (t = 2, until 10).
+
+Columns: modules; the task's time; the whole process's wall time (interpreter start-up,
+reading and checking the file, the run, the summary and the result file) and its CPU time
+(user + system: on a shared machine wall time counts the other processes too); of it, the
+scenario's loading (`load s`: parse and validate) and the simulation (`loop s`: building
+the world and running it), both in CPU seconds of the process; heap events plus probing
+pulses delivered, per CPU second of the loop; frames sent (`messages`: the result file's
+total) and CPU µs of the loop per message; peak resident memory of the whole process
+(`getrusage` of the child, `ru_maxrss`) per module; and whether the robot agreed on one
+gait (`ok`).
+
+The child is `conro.cli.main.main(["run", FILE, "--out", RESULT])`, the `conro run`
+command itself; this script only wraps its `load_scenario` and `run_scenario` to time
+them and to read the world's event counters.
+
+    python bench/scale.py                       # 10,000 and 100,000 modules (minutes)
+    python bench/scale.py --sizes 10000         # a quick one
+    python bench/scale.py --million             # and 1,000,000 (long, several GB)
+    python bench/scale.py --format json         # the scenario files as .json
+    python bench/scale.py --profile prof/       # each run under cProfile, and its breakdown
+"""
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+# (task time, until): the issue's two runs
+RUNS = ((0.0, 12.0), (2.0, 10.0))
+
+
+def write_scenario(folder, n, at, until, fmt, seed=1):
+    """An explicit scenario of a random tree of n modules, `move` at m1 at time `at`."""
+    from conro.model.random_shapes import random_tree
+
+    cfg = random_tree(n, seed)
+    doc = {
+        "name": f"tree-{n}",
+        "seed": seed,
+        "robot": {
+            "modules": [f"m{i}" for i in range(1, n + 1)],
+            "links": [str(link) for link in cfg.links],
+        },
+        "until": until,
+        "events": [{"at": at, "task": {"module": "m1", "name": "move"}}],
+    }
+    path = Path(folder) / f"tree-{n}-at-{at:g}.{fmt}"
+    if fmt == "json":
+        path.write_text(json.dumps(doc))
+    else:
+        import yaml
+
+        dumper = getattr(yaml, "CSafeDumper", yaml.SafeDumper)
+        path.write_text(yaml.dump(doc, Dumper=dumper, sort_keys=False))
+    return path
+
+
+def child(scenario, result, stats, profile=None):
+    """In the child process: `conro run SCENARIO --out RESULT`, timed from inside (and
+    under cProfile into the file `profile`, if given)."""
+    import resource
+
+    import conro.cli.run as cli_run
+    from conro.cli.main import main as conro_main
+
+    times = {}
+    load, run = cli_run.load_scenario, cli_run.run_scenario
+
+    def timed_load(*a, **k):
+        t0 = time.process_time()
+        out = load(*a, **k)
+        times["load"] = time.process_time() - t0
+        times["rss_after_load_kib"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+        return out
+
+    def timed_run(*a, **k):
+        t0, c0 = time.perf_counter(), time.process_time()
+        out = run(*a, **k)
+        times["loop_wall"] = time.perf_counter() - t0
+        times["loop"] = time.process_time() - c0
+        times["events"] = out.world.events + out.world.pulses
+        times["heap_events"] = out.world.events
+        times["pulses"] = out.world.pulses
+        return out
+
+    cli_run.load_scenario, cli_run.run_scenario = timed_load, timed_run
+    argv = ["run", scenario, "--out", result]
+    if profile:
+        import cProfile
+
+        prof = cProfile.Profile()
+        code = prof.runcall(conro_main, argv)
+        prof.dump_stats(profile)
+    else:
+        code = conro_main(argv)
+    Path(stats).write_text(json.dumps({"code": code, **times}))
+    return code
+
+
+def one(path, n, at, profile=None):
+    """Run the CLI on one scenario file in a fresh process; a dict of figures."""
+    folder = path.parent
+    result, stats = folder / "result.json", folder / "stats.json"
+    cmd = [sys.executable, __file__, "--child", str(path), str(result), str(stats)]
+    if profile:
+        cmd += ["--profile", str(profile)]
+    t0 = time.perf_counter()
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    _, status, usage = os.wait4(proc.pid, 0)
+    wall = time.perf_counter() - t0
+    proc.returncode = os.waitstatus_to_exitcode(status)
+    err = proc.stderr.read().decode(errors="replace")
+    proc.stderr.close()
+    if proc.returncode != 0:
+        raise RuntimeError(f"exit {proc.returncode}: {err.strip()[-300:]}")
+    s = json.loads(stats.read_text())
+    r = json.loads(result.read_text())
+    comps = [c for e in r["epochs"] for c in e["components"]]
+    ok = len(comps) == 1 and comps[0]["converged_at"] is not None and comps[0]["gait"]
+    return {
+        "n": n,
+        "at": at,
+        "wall": wall,
+        "cpu": usage.ru_utime + usage.ru_stime,
+        "load": s["load"],
+        "loop": s["loop"],
+        "loop_wall": s["loop_wall"],
+        "events": s["events"],
+        "heap_events": s["heap_events"],
+        "pulses": s["pulses"],
+        "rss_after_load_kib": s["rss_after_load_kib"],
+        "rss_kib": usage.ru_maxrss,
+        "messages": r["messages"]["total"],
+        "kib_per_module": usage.ru_maxrss / n,  # ru_maxrss is in KiB on Linux
+        "ok": bool(ok),
+    }
+
+
+# Where the time goes: each function's own time (tottime), summed by the file it is in.
+GROUPS = (
+    ("core: probing", ("conro/core/probing.py",)),
+    ("core: link (handshake, frames)", ("conro/core/link.py", "conro/core/wire.py")),
+    ("core: negotiation", ("conro/core/negotiation.py",)),
+    ("core: controller dispatch", ("conro/core/controller.py",)),
+    ("core: the rest", ("conro/core/",)),
+    ("sim: world loop and actions", ("conro/sim/world.py", "conro/sim/engine.py")),
+    ("sim: observer", ("conro/sim/observer.py",)),
+    ("sim: build", ("conro/sim/",)),
+    ("heapq push/pop", ("_heapq.heappush", "_heapq.heappop")),
+    ("scenario: YAML/JSON parse", ("yaml/", "_yaml", "json/", "_json")),
+    (
+        "scenario: validate",
+        ("pydantic", "conro/scenario/", "conro/model/", "conro/rules/"),
+    ),
+    ("result, epochs, summary", ("conro/present/", "conro/cli/", "rich/")),
+)
+
+
+def group_of(func):
+    filename, _, name = func
+    where = f"{filename}:{name}"
+    for label, keys in GROUPS:
+        if any(k in where for k in keys):
+            return label
+    return "other (builtins, interpreter start-up, imports)"
+
+
+def where_the_time_goes(prof, r):
+    """Print the profile's own time by group, and its top functions."""
+    import pstats
+
+    st = pstats.Stats(str(prof))
+    total = st.total_tt
+    by = {}
+    calls = {}
+    for func, (_, nc, tt, _, _) in st.stats.items():
+        g = group_of(func)
+        by[g] = by.get(g, 0.0) + tt
+        calls[g] = calls.get(g, 0) + nc
+    print(f"  profile {prof.name}: {total:.1f} s under cProfile; own time by group:")
+    for g, tt in sorted(by.items(), key=lambda kv: -kv[1]):
+        print(f"    {g:<48} {tt:>7.2f} s {100 * tt / total:>5.1f} % {calls[g]:>12,} calls")
+    heap = sum(nc for f, (_, nc, *_) in st.stats.items() if "_heapq" in f[2])
+    print(
+        f"    events per message {r['events'] / max(1, r['messages']):.1f} "
+        f"(heap events {r['heap_events']:,}, pulses {r['pulses']:,}); "
+        f"heapq calls {heap:,}"
+    )
+    print("  top functions by own time:")
+    st.sort_stats("tottime").print_stats(12)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--sizes", type=int, nargs="+", default=[10000, 100000])
+    ap.add_argument("--million", action="store_true", help="also 1,000,000 modules (long)")
+    ap.add_argument("--format", choices=("yaml", "json"), default="yaml")
+    ap.add_argument("--at", type=float, nargs="+", help="only these task times (0, 2)")
+    ap.add_argument("--json", action="store_true", help="also print each row as JSON")
+    ap.add_argument(
+        "--profile",
+        metavar="DIR",
+        help="run each child under cProfile: DIR/tree-N-at-T.prof, and where the time goes",
+    )
+    ap.add_argument("--child", nargs=3, help=argparse.SUPPRESS)
+    args = ap.parse_args()
+    if args.child:
+        raise SystemExit(child(*args.child, profile=args.profile))
+    sizes = args.sizes + ([1000000] if args.million else [])
+    runs = [(at, until) for at, until in RUNS if args.at is None or at in args.at]
+    load1 = os.getloadavg()[0]
+    print(f"conro run on random trees ({args.format} scenario files); load average {load1:.2f}")
+    head = (
+        f"{'modules':>9} {'task at':>7} {'until':>5} {'wall s':>8} {'cpu s':>8} {'load s':>7} "
+        f"{'loop s':>8} {'events':>11} {'events/s':>9} {'messages':>10} {'µs/msg':>7} "
+        f"{'KiB/module':>10} {'ok':>3}"
+    )
+    print(head)
+    print("-" * len(head))
+    for n in sizes:
+        for at, until in runs:
+            with tempfile.TemporaryDirectory(prefix="conro-scale-") as tmp:
+                path = write_scenario(tmp, n, at, until, args.format)
+                prof = None
+                if args.profile:
+                    Path(args.profile).mkdir(parents=True, exist_ok=True)
+                    prof = Path(args.profile).resolve() / f"tree-{n}-at-{at:g}.prof"
+                try:
+                    r = one(path, n, at, prof)
+                except RuntimeError as e:
+                    print(f"{n:>9} {at:>7g} {until:>5g} failed: {e}", flush=True)
+                    continue
+            print(
+                f"{n:>9,} {at:>7g} {until:>5g} {r['wall']:>8.1f} {r['cpu']:>8.1f} "
+                f"{r['load']:>7.2f} {r['loop']:>8.1f} {r['events']:>11,} "
+                f"{r['events'] / r['loop']:>9,.0f} "
+                f"{r['messages']:>10,} {1e6 * r['loop'] / max(1, r['messages']):>7.1f} "
+                f"{r['kib_per_module']:>10.2f} {'yes' if r['ok'] else 'NO':>3}",
+                flush=True,
+            )
+            if args.json:
+                print(json.dumps(r), flush=True)
+            if prof:
+                where_the_time_goes(prof, r)
+    print(f"load average at the end {os.getloadavg()[0]:.2f} (2 cores; over 1: shared)")
+
+
+if __name__ == "__main__":
+    main()
