@@ -384,11 +384,17 @@ class World:
         # The loop makes no reference cycles, while a collection would traverse every
         # module's state again and again: pause the cyclic collector meanwhile, and move
         # what exists so far out of its sight (freeze), so that the collections that run
-        # between calls stay cheap too.  Garbage made here is freed by reference counting;
-        # release() hands the world back to the collector when it is no longer needed.
+        # between calls stay cheap too.  What the run itself made (the heap's new entries,
+        # new link state) is frozen too before the collector is back: else the first
+        # allocation after it would scan all of it, at every one of a scenario's 200 steps
+        # (22 ms each at 100,000 modules, docs/performance.md).  Garbage made here is freed
+        # by reference counting; release() hands the world back to the collector when it
+        # is no longer needed.
         gc.freeze()
         with gc_paused():
-            return self._run(until)
+            n = self._run(until)
+            gc.freeze()
+        return n
 
     def release(self):
         """Let the cyclic collector see this world again (call when done with it)."""
