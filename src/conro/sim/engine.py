@@ -1,23 +1,79 @@
-"""A discrete-event engine in the style of SimPy's core: a heap of (time, seq, ...) tuples.
+"""A discrete-event engine in the style of SimPy's core: entries are (time, seq, ...) tuples,
+served in (time, seq) order.
 
 The sequence number makes ties deterministic (first scheduled, first served) and keeps
-the heap from ever comparing the payload.  No callbacks, no generators: the host that owns
-the engine pops entries and dispatches on their kind itself, which is what makes the hot
-loop cheap.
+the queue from ever comparing the payload.  No callbacks, no generators: the host that
+owns the engine pops entries and dispatches on their kind itself, which is what makes the
+hot loop cheap.
+
+The queue is a calendar queue.  Time is cut into buckets of `width` seconds; the entries
+of the current bucket (and of any earlier one) are in a small binary heap, `cur`; those of
+each later bucket wait unsorted in a list of their own (`far`), and are heapified into
+`cur` when their bucket's turn comes.  Every entry of `cur` is earlier than every entry of
+`far` (its bucket is, and buckets follow time), so popping `cur` serves the entries in
+exactly the (time, seq) order a single heap serves them: (time, seq) pairs are all
+different, so that order is one and the same whatever the queue.  What it saves is the
+single heap's depth: a robot of N modules keeps about N probing ticks queued, and a pop
+from a heap of a hundred thousand entries walks 17 levels of tuples scattered in memory,
+while `cur` holds one bucket's share of them.
 """
 
-import heapq
+from heapq import heapify, heappop, heappush
 
 
 class Engine:
-    __slots__ = ("heap", "seq", "now")
+    __slots__ = ("cur", "far", "later", "bucket", "inv", "seq", "now")
 
-    def __init__(self):
-        self.heap = []
+    def __init__(self, width=0.0125):
+        self.cur = []  # a heap: the entries of buckets up to `bucket`
+        self.far = {}  # bucket number -> its entries (a list, unsorted), for buckets > bucket
+        self.later = []  # a heap of the bucket numbers in `far`
+        self.bucket = 0  # the current bucket
+        self.inv = 1.0 / width
         self.seq = 0
         self.now = 0.0
+
+    def push(self, entry):
+        """Queue an entry (t, seq, kind, i, a, b); seq from self.seq, already counted."""
+        k = int(entry[0] * self.inv)
+        if k <= self.bucket:
+            heappush(self.cur, entry)
+            return
+        waiting = self.far.get(k)
+        if waiting is None:
+            self.far[k] = [entry]
+            heappush(self.later, k)
+        else:
+            waiting.append(entry)
 
     def at(self, t, kind, i, a=None, b=None):
         """Schedule event `kind` for module `i` at absolute time t."""
         self.seq += 1
-        heapq.heappush(self.heap, (t, self.seq, kind, i, a, b))
+        self.push((t, self.seq, kind, i, a, b))
+
+    def refill(self):
+        """`cur` is empty: move the next bucket's entries into it (the same list object).
+        False when nothing is queued at all."""
+        if not self.later:
+            return False
+        k = heappop(self.later)
+        cur = self.cur
+        cur.extend(self.far.pop(k))
+        heapify(cur)
+        self.bucket = k
+        return True
+
+    def __len__(self):
+        return len(self.cur) + sum(len(v) for v in self.far.values())
+
+    def first(self):
+        """The earliest entry, or None (the queue is left as it is, but for a refill)."""
+        if not self.cur and not self.refill():
+            return None
+        return self.cur[0]
+
+    def pop(self):
+        """Take the earliest entry out, or None."""
+        if not self.cur and not self.refill():
+            return None
+        return heappop(self.cur)

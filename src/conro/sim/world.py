@@ -50,13 +50,19 @@ _JOINT, _DOCK, _UNDOCK = A.JOINT, A.DOCK, A.UNDOCK
 
 
 class World:
+    # Buckets of the event queue per probing tick (engine.py); 0: one bucket, a plain
+    # binary heap (the reference the tests compare the calendar queue with).
+    buckets_per_tick = 32
+
     def __init__(self, modules, links, params, seed=0, observer=None, boot_spread=None, rules=None):
         """`links` are (male module, male connector, female module, female connector);
         `rules` is the decision-rule table every module holds (core.rules.RuleTable)."""
         self.p = params
         self.rules = rules
         self.seed = seed
-        self.engine = Engine()
+        # The calendar queue's buckets: at N modules, about N / buckets_per_tick ticks each.
+        k = self.buckets_per_tick
+        self.engine = Engine(params.tick / k if k else float("inf"))
         self.obs = observer if observer is not None else Observer()
         self.rng = random.Random(seed * 1000003 + _HOST_SEED_SALT)  # loss, drift, boot
         self.loss = params.loss
@@ -229,7 +235,7 @@ class World:
         for op, a, b in acts:
             if op == _TIMER:
                 eng.seq += 1
-                heapq.heappush(eng.heap, (t + b / self.rate[i], eng.seq, EV_TIMER, i, a, None))
+                eng.push((t + b / self.rate[i], eng.seq, EV_TIMER, i, a, None))
             elif op == _LINE:
                 # A handshake edge is seen by the neighbour at the same instant (its polling
                 # delay is part of T3).  It waits in a first-in first-out queue until the
@@ -339,7 +345,7 @@ class World:
         eng = self.engine
         eng.seq += 1
         arrive = start + self.p.frame_time(len(frame))
-        heapq.heappush(eng.heap, (arrive, eng.seq, EV_FRAME, q >> 2, q & 3, (i * 4 + c, frame)))
+        eng.push((arrive, eng.seq, EV_FRAME, q >> 2, q & 3, (i * 4 + c, frame)))
 
     def _drain(self, t):
         """Deliver the handshake edges raised at time t, in the order they were raised."""
@@ -402,7 +408,10 @@ class World:
 
     def _run(self, until):
         eng = self.engine
-        heap = eng.heap
+        cur = eng.cur  # the calendar queue's current bucket (engine.py): always this list
+        far = eng.far
+        inv = eng.inv
+        refill = eng.refill
         pop = heapq.heappop
         push = heapq.heappush
         ctl = self.ctl
@@ -413,8 +422,8 @@ class World:
         rnd = self.rng.random
         n = 0
         npulse = 0
-        while heap and heap[0][0] <= until:
-            t, _, kind, i, a, b = pop(heap)
+        while (cur or refill()) and cur[0][0] <= until:
+            t, _, kind, i, a, b = pop(cur)
             eng.now = t
             n += 1
             if kind == EV_TIMER:
@@ -435,8 +444,20 @@ class World:
                 else:
                     for op, x, y in acts:
                         if op == _TIMER:
+                            # eng.push, written out: the next tick, a bucket or more ahead
                             eng.seq += 1
-                            push(heap, (t + y / rate[i], eng.seq, EV_TIMER, i, x, None))
+                            tt = t + y / rate[i]
+                            entry = (tt, eng.seq, EV_TIMER, i, x, None)
+                            k = int(tt * inv)
+                            if k <= eng.bucket:
+                                push(cur, entry)
+                            else:
+                                waiting = far.get(k)
+                                if waiting is None:
+                                    far[k] = [entry]
+                                    push(eng.later, k)
+                                else:
+                                    waiting.append(entry)
                             continue
                         base = i * 4
                         loss = self.loss

@@ -1,0 +1,66 @@
+"""The simulator's event queue (a calendar queue, sim/engine.py) serves entries in exactly
+the (time, seq) order of one binary heap: the same runs, byte for byte."""
+
+import heapq
+from pathlib import Path
+
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from conro.scenario import run_scenario
+from conro.sim.engine import Engine
+from conro.sim.world import World
+from stormcampaign import as_scenario, make_storm
+
+ROOT = Path(__file__).resolve().parent.parent
+PAPER = sorted(p.name for p in (ROOT / "scenarios").glob("*.yaml"))
+
+# Delays as the world makes them: at once, a bit time, frames, timers, ticks, far ahead.
+DELAYS = st.sampled_from([0.0, 1e-4, 0.003, 0.0125, 0.05, 0.4, 0.41, 2.0, 37.5])
+
+
+@settings(max_examples=300, deadline=None)
+@given(
+    st.sampled_from([0.0125, 0.001, 0.5, 3.0, float("inf")]),
+    st.lists(st.one_of(st.none(), DELAYS, st.floats(0.0, 5.0)), max_size=300),
+)
+def test_the_calendar_queue_pops_in_the_order_of_one_heap(width, ops):
+    eng, ref, now, got, want = Engine(width), [], 0.0, [], []
+    for op in ops:
+        if op is None:  # a pop, then the clock is at that entry
+            a, b = eng.pop(), heapq.heappop(ref) if ref else None
+            got.append(a)
+            want.append(b)
+            if a is not None:
+                now = a[0]
+        else:
+            eng.at(now + op, 0, len(got))
+            heapq.heappush(ref, (now + op, eng.seq, 0, len(got), None, None))
+    while ref:
+        got.append(eng.pop())
+        want.append(heapq.heappop(ref))
+    assert got == want and eng.pop() is None and len(eng) == 0
+
+
+def _bytes(source):
+    result = run_scenario(source, trace=True, physics=False)
+    return result.to_json(), result.world.obs.jsonl()
+
+
+def _both(source, monkeypatch):
+    fast = _bytes(source)
+    monkeypatch.setattr(World, "buckets_per_tick", 0)  # one bucket: a plain binary heap
+    assert _bytes(source) == fast
+
+
+@pytest.mark.parametrize("name", PAPER)
+def test_the_paper_scenarios_give_the_same_bytes_as_with_one_heap(name, monkeypatch):
+    _both(str(ROOT / "scenarios" / name), monkeypatch)
+
+
+@settings(max_examples=8, deadline=None)
+@given(st.integers(0, 10**6))
+def test_random_storms_give_the_same_bytes_as_with_one_heap(seed):
+    with pytest.MonkeyPatch.context() as mp:
+        _both(as_scenario(make_storm(seed, max_modules=60)), mp)
