@@ -13,7 +13,7 @@ the world and running it), both in CPU seconds of the process; heap events plus 
 pulses delivered, per CPU second of the loop; frames sent (`messages`: the result file's
 total) and CPU µs of the loop per message; peak resident memory of the whole process
 (`getrusage` of the child, `ru_maxrss`) per module; and whether the robot agreed on one
-gait (`ok`).
+gait (`ok`), and when (`agreed`: the simulated time the last module agreed).
 
 The child is `conro.cli.main.main(["run", FILE, "--out", RESULT])`, the `conro run`
 command itself; this script only wraps its `load_scenario` and `run_scenario` to time
@@ -143,6 +143,7 @@ def one(path, n, at, profile=None):
         "messages": r["messages"]["total"],
         "kib_per_module": usage.ru_maxrss / n,  # ru_maxrss is in KiB on Linux
         "ok": bool(ok),
+        "agreed_at": comps[0]["converged_at"] if ok else None,
     }
 
 
@@ -190,12 +191,13 @@ def where_the_time_goes(prof, r):
     print(f"  profile {prof.name}: {total:.1f} s under cProfile; own time by group:")
     for g, tt in sorted(by.items(), key=lambda kv: -kv[1]):
         print(f"    {g:<48} {tt:>7.2f} s {100 * tt / total:>5.1f} % {calls[g]:>12,} calls")
-    heap = sum(nc for f, (_, nc, *_) in st.stats.items() if "_heapq" in f[2])
     print(
         f"    events per message {r['events'] / max(1, r['messages']):.1f} "
-        f"(heap events {r['heap_events']:,}, pulses {r['pulses']:,}); "
-        f"heapq calls {heap:,}"
+        f"(heap events {r['heap_events']:,}, pulses {r['pulses']:,})"
     )
+    for f, (_, nc, tt, _, _) in sorted(st.stats.items()):
+        if f[2] in ("<built-in method _heapq.heappop>", "<built-in method _heapq.heappush>"):
+            print(f"    {f[2][17:-1]}: {nc:,} calls, {tt:.2f} s, {1e6 * tt / nc:.2f} µs a call")
     print("  top functions by own time:")
     st.sort_stats("tottime").print_stats(12)
 
@@ -223,7 +225,7 @@ def main():
     head = (
         f"{'modules':>9} {'task at':>7} {'until':>5} {'wall s':>8} {'cpu s':>8} {'load s':>7} "
         f"{'loop s':>8} {'events':>11} {'events/s':>9} {'messages':>10} {'µs/msg':>7} "
-        f"{'KiB/module':>10} {'ok':>3}"
+        f"{'KiB/module':>10} {'agreed':>6} {'ok':>3}"
     )
     print(head)
     print("-" * len(head))
@@ -245,7 +247,8 @@ def main():
                 f"{r['load']:>7.2f} {r['loop']:>8.1f} {r['events']:>11,} "
                 f"{r['events'] / r['loop']:>9,.0f} "
                 f"{r['messages']:>10,} {1e6 * r['loop'] / max(1, r['messages']):>7.1f} "
-                f"{r['kib_per_module']:>10.2f} {'yes' if r['ok'] else 'NO':>3}",
+                f"{r['kib_per_module']:>10.2f} {r['agreed_at'] or float('nan'):>6.2f} "
+                f"{'yes' if r['ok'] else 'NO':>3}",
                 flush=True,
             )
             if args.json:
