@@ -57,6 +57,37 @@ def test_a_run_leaves_the_collector_as_it_was(enabled):
         (gc.enable if was else gc.disable)()
 
 
+def _in_generation(objects, generation):
+    ids = {id(x) for x in objects}
+    return any(id(y) in ids for y in gc.get_objects(generation))
+
+
+def test_a_run_leaves_what_someone_froze_frozen():
+    world = make_world("quadruped", seed=1)
+    keep = [[] for _ in range(10)]  # the caller's objects, frozen by the caller
+    gc.freeze()
+    try:
+        world.run(3.0)  # (the freeze count may fall: frozen objects can be freed)
+        assert all(gc.is_tracked(x) for x in keep)
+        assert not any(_in_generation(keep, g) for g in (0, 1, 2))  # still frozen
+    finally:
+        gc.unfreeze()
+
+
+def test_what_a_run_made_is_left_to_the_oldest_generation():
+    world = make_world("quadruped", seed=1)
+    was = gc.isenabled()
+    gc.disable()  # no collection in between: where the run left things is what is seen
+    try:
+        world.run(3.0)
+        entry = world.engine.first()  # queued during the run
+        assert entry is not None and gc.is_tracked(entry)
+        assert not _in_generation([entry], 0) and not _in_generation([entry], 1)
+        assert _in_generation([entry], 2)
+    finally:
+        (gc.enable if was else gc.disable)()
+
+
 def _headless_run(tmp_path, code):
     """Run `code` in a fresh interpreter on a machine without a display or MUJOCO_GL."""
     env = {k: v for k, v in os.environ.items() if k not in ("MUJOCO_GL", "DISPLAY")}

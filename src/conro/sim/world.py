@@ -21,6 +21,7 @@ What the modules' bodies do (joints, welds, docking reach, the host's own clock)
 world's `body` (sim/body.py): none in the simulator, MuJoCo's in the physics host.
 """
 
+import gc
 import heapq
 import random
 from array import array
@@ -60,7 +61,28 @@ PortLink = tuple[str, int, str, int]  # (male module, male connector, female mod
 Action = tuple[int, Any, Any]  # (op, a, b), as the controller returns them
 
 
+def _age_young_objects() -> None:
+    """Move every object the cyclic collector tracks into its oldest generation, unscanned.
+
+    gc.freeze() then gc.unfreeze(): the first moves every generation into the permanent
+    one, the second that one into the oldest (in CPython each is a merge of two lists,
+    whatever their length), so the young collections that follow find nothing to scan.
+    What is left changed is only which generation objects sit in, as if they had survived
+    collections: the collector's state (gc.isenabled(), its thresholds) and the frozen set
+    (empty) are as they were.  Garbage cycles made before the run are freed at the next
+    full collection instead of a young one.  When something is frozen already (someone
+    called gc.freeze(), as before a fork), unfreeze() would let it go too: then nothing is
+    done, and the collections after the run scan what it made, as without this."""
+    if gc.get_freeze_count() == 0:
+        gc.freeze()
+        gc.unfreeze()
+
+
 class World:
+    # Buckets of the event queue per probing tick (engine.py); 0: one bucket, a plain
+    # binary heap (the reference the tests compare the calendar queue with).
+    buckets_per_tick = 32
+
     def __init__(
         self,
         modules: Iterable[str],
@@ -78,7 +100,9 @@ class World:
         self.p = params
         self.rules = rules
         self.seed = seed
-        self.engine = Engine()
+        # The calendar queue's buckets: at N modules, about N / buckets_per_tick ticks each.
+        k = self.buckets_per_tick
+        self.engine = Engine(params.tick / k if k else float("inf"))
         self.obs = observer if observer is not None else Observer()
         self.rng = random.Random(seed * 1000003 + _HOST_SEED_SALT)  # loss, drift, boot
         self.loss = params.loss
@@ -392,13 +416,20 @@ class World:
     def _events(self, until: float) -> int:
         # The loop makes no reference cycles, while a collection would traverse every
         # module's state again and again: the cyclic collector is paused meanwhile and
-        # left as it was found (garbage made here is freed by reference counting).
+        # left as it was found (garbage made here is freed by reference counting).  What
+        # the run made (the queue's new entries, new link state) is handed to the oldest
+        # generation before the collector is back: else the first allocation after it
+        # would scan all of it, at every one of a scenario's 200 steps (22 ms each at
+        # 100,000 modules, docs/performance.md).
         with gc_paused():
-            return self._run(until)
+            n = self._run(until)
+            _age_young_objects()
+        return n
 
     def _run(self, until: float) -> int:
         eng = self.engine
-        heap = eng.heap
+        cur = eng.cur  # the calendar queue's current bucket (engine.py): always this list
+        refill = eng.refill
         pop = heapq.heappop
         at = eng.at
         ctl = self.ctl
@@ -409,8 +440,8 @@ class World:
         rnd = self.rng.random
         n = 0
         npulse = 0
-        while heap and heap[0][0] <= until:
-            t, _, kind, i, a, b = pop(heap)
+        while (cur or refill()) and cur[0][0] <= until:
+            t, _, kind, i, a, b = pop(cur)
             eng.now = t
             n += 1
             if kind == EV_TIMER:
