@@ -431,3 +431,37 @@ def test_a_reconfigure_task_without_steps_starts_no_plan():
     acts = ctl.on_task(1.0, tasks.make_task("reconfigure", 0) + ((), tasks.task_code("move")))
     assert not [a for op, a, b in acts if op == NOTE and a.startswith("plan")]
     assert ctl.plan is None
+
+
+def test_the_tunables_default_to_the_values_docs_protocol_md_gives():
+    import re
+    from pathlib import Path
+
+    doc = (Path(__file__).resolve().parent.parent / "docs" / "protocol.md").read_text()
+    rows = re.findall(r"^\| `(\w+)` \| ([0-9.]+) \|", doc, re.M)
+    p = LinkParams()
+    assert len(rows) == len(LinkParams.__slots__) - 2  # all but the derived tick and bit
+    for name, value in rows:
+        assert getattr(p, name) == float(value), name
+    assert LinkParams(t2=0.001).t2 == 0.001
+    with pytest.raises(ValueError, match=r"^link timing parameters must be positive$"):
+        LinkParams(t2=0.0)
+    with pytest.raises(ValueError, match=r"^loss must be in \[0, 1\)$"):
+        LinkParams(loss=1.0)
+
+
+def test_errors_of_the_core_say_exactly_what_is_wrong():
+    with pytest.raises(
+        ValueError, match=r"^unknown task 'fly' \(expected move, stop or reconfigure\)$"
+    ):
+        tasks.task_code("fly")
+    with pytest.raises(ValueError, match=r"^unknown connector 'x' \(expected one of b, l, r, f\)$"):
+        ports.index("x")
+    too_long = bytes(wire.MAX_FRAME)
+    with pytest.raises(ValueError, match=r"^frame of \d+ bytes exceeds MAX_FRAME$"):
+        wire.encode_frame(5, 0, too_long)
+    for letter in "blrf":
+        assert ports.NAMES[ports.index(letter)] == letter
+    for bad in ("", "bl", "q"):
+        with pytest.raises(ValueError):
+            ports.index(bad)
