@@ -9,6 +9,8 @@ everything is scaled down.  Every text carries a gid, so that the tests can chec
 label overlaps another or leaves the picture.
 """
 
+from __future__ import annotations
+
 import math
 import os
 from pathlib import Path
@@ -45,7 +47,7 @@ def _plt() -> ModuleType:
     return plt
 
 
-def _dict(result: "Result | dict[str, Any]") -> dict[str, Any]:
+def _dict(result: Result | dict[str, Any]) -> dict[str, Any]:
     return result if isinstance(result, dict) else result.to_dict()
 
 
@@ -67,7 +69,7 @@ def _extent(sc: Scene, unit: float) -> tuple[float, float, float, float]:
     return min(xs), max(xs), min(ys), max(ys)
 
 
-def epoch_figure(result: "Result | dict[str, Any]", n: int) -> "Figure":
+def epoch_figure(result: Result | dict[str, Any], n: int) -> Figure:
     """The figure of epoch n (1-based) of a result (a Result or its dict)."""
     from matplotlib.lines import Line2D
     from matplotlib.patches import Patch, Polygon, Rectangle
@@ -173,7 +175,7 @@ def epoch_figure(result: "Result | dict[str, Any]", n: int) -> "Figure":
     return fig
 
 
-def _fit_names(fig: "Figure", ax: "Axes", heading: dict[str, float]) -> None:
+def _fit_names(fig: Figure, ax: Axes, heading: dict[str, float]) -> None:
     """Shrink a module's name until it fits inside the module (long names, small scale)."""
     renderer = fig.canvas.get_renderer()  # type: ignore[attr-defined]  # the Agg canvas has it
     bodies = {gid[7:]: p for p in ax.patches if (gid := p.get_gid() or "").startswith("module:")}
@@ -189,7 +191,7 @@ def _fit_names(fig: "Figure", ax: "Axes", heading: dict[str, float]) -> None:
             text.set_fontsize(float(text.get_fontsize()) * 0.92)
 
 
-def draw_epochs(result: "Result | dict[str, Any]", outdir: str | os.PathLike[str]) -> list[Path]:
+def draw_epochs(result: Result | dict[str, Any], outdir: str | os.PathLike[str]) -> list[Path]:
     """epoch-N.png for every epoch; returns the paths written."""
     plt = _plt()
     outdir = Path(outdir)
@@ -204,7 +206,7 @@ def draw_epochs(result: "Result | dict[str, Any]", outdir: str | os.PathLike[str
     return paths
 
 
-def timeline_figure(result: "Result | dict[str, Any]") -> "Figure":
+def timeline_figure(result: Result | dict[str, Any]) -> Figure:
     """One bar per component and epoch, coloured by gait; a bar's label only where it fits."""
     from matplotlib.lines import Line2D
     from matplotlib.patches import Patch
@@ -271,7 +273,7 @@ def timeline_figure(result: "Result | dict[str, Any]") -> "Figure":
     return fig
 
 
-def draw_timeline(result: "Result | dict[str, Any]", path: str | os.PathLike[str]) -> Path:
+def draw_timeline(result: Result | dict[str, Any], path: str | os.PathLike[str]) -> Path:
     plt = _plt()
     fig = timeline_figure(result)
     fig.savefig(path, dpi=100)
@@ -279,7 +281,7 @@ def draw_timeline(result: "Result | dict[str, Any]", path: str | os.PathLike[str
     return Path(path)
 
 
-def draw_paths(result: "Result | dict[str, Any]", path: str | os.PathLike[str]) -> Path:
+def draw_paths(result: Result | dict[str, Any], path: str | os.PathLike[str]) -> Path:
     """Top view of every component's centre-of-mass path, epoch by epoch (physics runs)."""
     plt = _plt()
     fig, ax = plt.subplots(figsize=(7, 4.5))
