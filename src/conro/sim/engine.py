@@ -38,22 +38,9 @@ class Engine:
         self.seq = 0
         self.now = 0.0
 
-    def push(self, entry: Entry) -> None:
-        """Queue an entry (t, seq, kind, i, a, b); seq from self.seq, already counted."""
-        k = int(entry[0] * self.inv)
-        if k <= self.bucket:
-            heappush(self.cur, entry)
-            return
-        waiting = self.far.get(k)
-        if waiting is None:
-            self.far[k] = [entry]
-            heappush(self.later, k)
-        else:
-            waiting.append(entry)
-
     def at(self, t: float, kind: int, i: int, a: Any = None, b: Any = None) -> None:
         """Schedule event `kind` for module `i` at absolute time t."""
-        # push(), written out: this is the world's hot loop's one way into the queue
+        # The world's one way into the queue, and its hot loop's: kept in one piece.
         self.seq += 1
         entry = (t, self.seq, kind, i, a, b)
         k = int(t * self.inv)
