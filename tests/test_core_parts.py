@@ -465,3 +465,18 @@ def test_errors_of_the_core_say_exactly_what_is_wrong():
     for bad in ("", "bl", "q"):
         with pytest.raises(ValueError):
             ports.index(bad)
+
+
+def test_a_task_given_before_settling_is_taken_up_at_the_settling_tick():
+    from conro.core.actions import NOTE
+    from conro.core.registry import TICK_KEY
+
+    ctl = _unsettled()
+    task = tasks.make_task("move", 1)
+    ctl.on_task(0.1, task)
+    assert ctl.pending == task and ctl.neg is None
+    acts = ctl.on_timer(LinkParams().tick, TICK_KEY)
+    acts += ctl.on_timer(2 * LinkParams().tick, TICK_KEY)
+    assert ctl.pending is None
+    assert [b for op, a, b in acts if op == NOTE and a == "initiate"] == [task]
+    assert ctl.neg.task == task[0] and ctl.neg.total == 1  # alone: agreed at once
