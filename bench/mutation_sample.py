@@ -16,8 +16,9 @@ import subprocess
 import sys
 
 MUTMUT = [sys.executable, "-m", "mutmut"]
-# A small function whose few mutants make mutmut generate everything and collect its stats.
-WARM_UP = "conro.core.rng.*"
+# One mutant, tried first: it makes mutmut generate every mutant and collect its stats.  It
+# is counted with the sample (one more than --size).
+WARM_UP = "conro.core.rng.x__mix32__mutmut_1"
 
 
 def all_mutants():
