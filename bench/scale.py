@@ -48,7 +48,7 @@ def write_scenario(folder, n, at, until, fmt, seed=1):
         "name": f"tree-{n}",
         "seed": seed,
         "robot": {
-            "modules": [f"m{i}" for i in range(1, n + 1)],
+            "modules": list(cfg.modules),
             "links": [str(link) for link in cfg.links],
         },
         "until": until,
@@ -115,12 +115,13 @@ def one(path, n, at, profile=None):
     if profile:
         cmd += ["--profile", str(profile)]
     t0 = time.perf_counter()
-    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
-    _, status, usage = os.wait4(proc.pid, 0)
+    # stderr to a file: a pipe nobody reads while we wait would stall a chatty child
+    with open(folder / "stderr.txt", "wb") as log:
+        proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=log)
+        _, status, usage = os.wait4(proc.pid, 0)
     wall = time.perf_counter() - t0
     proc.returncode = os.waitstatus_to_exitcode(status)
-    err = proc.stderr.read().decode(errors="replace")
-    proc.stderr.close()
+    err = (folder / "stderr.txt").read_text(errors="replace")
     if proc.returncode != 0:
         raise RuntimeError(f"exit {proc.returncode}: {err.strip()[-300:]}")
     s = json.loads(stats.read_text())

@@ -594,6 +594,21 @@ def test_cli_names_the_file_the_key_and_the_reason_for_a_bad_physics_parameter(t
     assert "s.yaml" in err and "physics.servo_kp" in err and "must be a positive number" in err
 
 
+def test_physics_parameters_are_checked_together_and_a_bad_pair_named_by_its_key(tmp_path):
+    from conro.scenario import ScenarioError
+    from conro.scenario.load import load_scenario
+
+    sc = scenario("snake:2")
+    sc["physics"] = {"timestep": 0.003, "control_period": 0.009}  # 3 timesteps: fine together
+    path = tmp_path / "s.json"
+    path.write_text(json.dumps(sc))
+    assert load_scenario(path).physics.substeps == 3
+    sc["physics"] = {"timestep": 0.003}  # the default period is no whole number of these
+    path.write_text(json.dumps(sc))
+    with pytest.raises(ScenarioError, match="physics.control_period"):
+        load_scenario(path)
+
+
 def test_the_model_is_built_with_mjspec_as_the_table_says():
     from conro.physics.mjcf import build_spec, weld
     from conro.physics.model import ModuleModel

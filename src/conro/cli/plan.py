@@ -11,6 +11,7 @@ import yaml
 from conro.cli.errors import UsageError
 from conro.cli.files import write_atomic
 from conro.model import Configuration, configuration
+from conro.rules.yaml_errors import safe_load
 
 
 def robot(text: str, what: str) -> Configuration:
@@ -23,7 +24,7 @@ def robot(text: str, what: str) -> Configuration:
             raise UsageError(f"{what}: cannot read {path}: {e}") from None
     if text.lstrip().startswith("{") or "\n" in text:
         try:
-            spec = yaml.safe_load(text)
+            spec = safe_load(text)
         except yaml.YAMLError:
             raise UsageError(f"{what}: not a shape nor a {{modules, links}} mapping") from None
     else:

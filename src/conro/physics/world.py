@@ -20,7 +20,6 @@ from ..sim.world import PortLink, World
 from .body import MujocoBody
 from .errors import PhysicsError
 from .model import ModuleModel
-from .motion import Motion
 
 
 class PhysicsWorld(World):
@@ -73,10 +72,6 @@ class PhysicsWorld(World):
         return self.body.slot
 
     @property
-    def slot_of(self) -> dict[str, int]:
-        return self.body.slot_of
-
-    @property
     def back_id(self) -> npt.NDArray[np.int_]:
         return self.body.back_id
 
@@ -91,10 +86,6 @@ class PhysicsWorld(World):
     @property
     def qadr(self) -> npt.NDArray[np.int_]:
         return self.body.qadr
-
-    @property
-    def vadr(self) -> npt.NDArray[np.int_]:
-        return self.body.vadr
 
     @property
     def target(self) -> npt.NDArray[np.float64]:
@@ -113,10 +104,6 @@ class PhysicsWorld(World):
     def on_step(self) -> list[Callable[["PhysicsWorld"], None]]:
         """f(world) after every control period (video, probes)."""
         return self.body.on_step
-
-    @property
-    def motion_log(self) -> Motion:
-        return self.body.motion_log
 
 
 __all__ = ["PhysicsError", "PhysicsWorld"]

@@ -27,7 +27,7 @@ from ..kinematics.collide import collisions, lowest_point
 from ..kinematics.fk import Link, Poses, forward
 from ..kinematics.frames import flat_pose
 from ..model.configuration import Configuration
-from ..model.graph import components
+from ..model.graph import component, components
 from ..physics.model import ModuleModel
 from .approach import feasible
 from .ik import Joint, close_loops
@@ -58,16 +58,22 @@ def text(link: Link) -> str:
     return f"{a}.{NAMES[c]}-{b}.b"
 
 
-def pieces(modules: Iterable[str], links: Iterable[Link]) -> list[set[str]]:
+def _adjacency(modules: Iterable[str], links: Iterable[Link]) -> dict[str, list[str]]:
     adj: dict[str, list[str]] = {m: [] for m in modules}
     for a, _, b in links:
         adj[a].append(b)
         adj[b].append(a)
-    return [set(comp) for comp in components(modules, adj.__getitem__)]
+    return adj
+
+
+def pieces(modules: Iterable[str], links: Iterable[Link]) -> list[set[str]]:
+    adj = _adjacency(modules, links)
+    return [set(comp) for comp in components(adj, adj.__getitem__)]
 
 
 def piece_of(modules: Iterable[str], links: Iterable[Link], m: str) -> set[str]:
-    return next(p for p in pieces(modules, links) if m in p)
+    """The piece that holds m (one walk from m, not all of them)."""
+    return component(m, _adjacency(modules, links).__getitem__)
 
 
 def route(links: Iterable[Link], origin: str, target: str) -> Path | None:

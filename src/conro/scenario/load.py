@@ -7,6 +7,7 @@ ScenarioError naming the file, the key path and the reason.
 """
 
 import json
+import re
 from collections.abc import Iterable, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, NoReturn, cast
@@ -204,15 +205,14 @@ def _physics(where: str, given: bool | dict[str, float | str]) -> "ModuleModel |
     for key, value in overrides.items():
         if isinstance(value, str):
             raise ScenarioError(where, f"physics.{key}", "must be a number")
-        try:
-            ModuleModel(**{key: value})
-        except ValueError as e:
-            raise ScenarioError(where, f"physics.{key}", str(e)) from None
     try:
-        # the checks above refused a string among the values
+        # The values are checked together (a timestep and a control period agree or not
+        # as a pair); ModuleModel names the first parameter it refuses.
         return ModuleModel.preset(preset, **cast(dict[str, float], overrides))
     except ValueError as e:
-        raise ScenarioError(where, "physics", str(e)) from None
+        bad = re.match(r"physics parameter '(\w+)'", str(e))
+        key = f"physics.{bad.group(1)}" if bad else "physics"
+        raise ScenarioError(where, key, str(e)) from None
 
 
 def follow(cfg: Configuration, start: str, hops: Iterable[str]) -> str | None:

@@ -411,18 +411,16 @@ class World:
     def run(self, until: float) -> int:
         """Process every event up to and including time `until` (the body's clock may
         take the run a little further: physics stops at a whole control period)."""
-        return self.body.run(until, self._events)
-
-    def _events(self, until: float) -> int:
         # The loop makes no reference cycles, while a collection would traverse every
         # module's state again and again: the cyclic collector is paused meanwhile and
         # left as it was found (garbage made here is freed by reference counting).  What
         # the run made (the queue's new entries, new link state) is handed to the oldest
         # generation before the collector is back: else the first allocation after it
         # would scan all of it, at every one of a scenario's 200 steps (22 ms each at
-        # 100,000 modules, docs/performance.md).
+        # 100,000 modules, docs/performance.md).  Once per run, not per call of the
+        # body's clock (physics calls _run every control period).
         with gc_paused():
-            n = self._run(until)
+            n = self.body.run(until, self._run)
             _age_young_objects()
         return n
 
