@@ -349,11 +349,14 @@ def test_fail_remove_and_add_with_physics():
     def look(world, t):
         at_15["m4"] = world.com(world.index["m4"])
         at_15["limp"] = float(world.m.actuator_gainprm[world.slot[world.index["m4"]] * 2, 0])
+        k = world.slot[world.index["m4"]]
+        at_15["bias"] = [float(b) for b in world.m.actuator_biasprm[2 * k : 2 * k + 2, 1]]
 
     result = run_scenario(sc, setup=lambda w: w.schedule(15.0, "call", look))
     assert result.world.warnings() == {}
     w = result.world
     assert at_15["limp"] == 0.0  # the failed module's servos went limp
+    assert at_15["bias"] == [0.0, 0.0]  # no position feedback left either
     assert abs(w.com(w.index["m4"])[1]) > 10.0  # removed: taken off the floor (parked)
     assert connector_gap(w, w.index["m3"], 3, w.index["m5"]) < 0.002  # added: docked by hand
     last = result.to_dict()["epochs"][-1]["components"]
@@ -475,6 +478,7 @@ def test_a_failed_module_removed_and_added_again_gets_working_servos():
     w = result.world
     k = w.slot[w.index["m3"]]
     assert list(w.m.actuator_gainprm[2 * k : 2 * k + 2, 0]) == [w.mm.servo_kp] * 2
+    assert list(w.m.actuator_biasprm[2 * k : 2 * k + 2, 1]) == [-w.mm.servo_kp] * 2
     assert connector_gap(w, w.index["m2"], 3, w.index["m3"]) < 0.002
     (last,) = result.to_dict()["epochs"][-1]["components"]
     assert last["modules"] == ["m1", "m2", "m3"] and last["gait"] == "caterpillar"
