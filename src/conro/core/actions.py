@@ -10,6 +10,8 @@
     (DOCK, c, None)       engage the docking latch of connector c
     (UNDOCK, c, None)     release connector c
     (NOTE, what, detail)  tell whoever watches (observer, log); no effect on the robot
+    (SENSE, c, None)      read the docking (infrared) receiver of connector c; the host
+                          answers with on_sense(c, reading) once the reading is taken
 
 Constants are plain ints so that the host's dispatch is one comparison, on MicroPython too.
 """
@@ -22,3 +24,4 @@ JOINT = 5
 DOCK = 6
 UNDOCK = 7
 NOTE = 8
+SENSE = 9

@@ -14,6 +14,8 @@ address, no module count.
                                  carrying the sender's link signature
     on_task(now, task)           a task was given to this module from outside
     on_dock(now, c, ok)          a DOCK or UNDOCK on c was carried out (ok) or failed
+    on_sense(now, c, reading)    what c's docking receiver sensed after our SENSE: None
+                                 (nothing) or (strength 0..255, horizontal, vertical)
     send(now, c, payload)        application data to the neighbour on c (hosts, tests)
 
 Every method returns a sequence of actions (possibly a shared tuple: never mutate it).  The
@@ -192,6 +194,14 @@ class Controller:
         out = self._out = []
         if self.plan is not None:
             self.plan.docked(now, c, ok, out)
+        return out
+
+    def on_sense(self, now, c, reading):
+        """The docking receiver of c was read (our SENSE): None, or (strength 0..255,
+        horizontal and vertical bearing steps, positive: to the left and up)."""
+        out = self._out = []
+        if self.plan is not None:
+            self.plan.sensed(now, c, reading, out)
         return out
 
     def send(self, now, c, payload):

@@ -188,6 +188,9 @@ class Plan:
         self.acting = None
         self._reply(now, acting[0], ok, acting[2], out)
 
+    def sensed(self, now, c, reading, out):
+        """A reading of c's docking receiver (guided docking)."""
+
     def on_done(self, now, c, step, ok, back, out):
         """A step's outcome arrived on its way back: pass it on, or take it (the origin)."""
         self._reply(now, step, ok, back, out)
