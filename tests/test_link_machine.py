@@ -11,6 +11,7 @@ from conro.core.params import LinkParams
 from conro.core.ports import B, F
 from conro.core.ports import L as LEFT
 from conro.core.ports import R as RIGHT
+from conro.core.registry import SLOT_BITS, SLOT_MASK
 from conro.core.rng import Rng
 from conro.core.wire import MAX_FRAME, OVERHEAD, decode_frame, encode_frame
 
@@ -47,7 +48,7 @@ def make():
 
 
 def timers(out):
-    return [(key & 7, delay) for op, key, delay in out if op == A.TIMER]
+    return [(key & SLOT_MASK, delay) for op, key, delay in out if op == A.TIMER]
 
 
 def test_a_send_on_an_idle_connector_raises_the_line_and_arms_t1():
@@ -148,7 +149,7 @@ def test_after_the_turn_the_sender_requests_again():
     link.on_line(link.t[L.FRAME_END + F], F, 0, out)
     (key,) = [k for op, k, _ in out if op == A.TIMER]
     out = []
-    link.on_timer(link.t[L.FRAME_END + F] + P.t3, F, key >> 3, out)
+    link.on_timer(link.t[L.FRAME_END + F] + P.t3, F, key >> SLOT_BITS, out)
     assert link.state(F) == L.REQ and out[0] == (A.LINE, F, 1)
 
 
@@ -158,7 +159,7 @@ def test_no_answer_within_t1_means_the_neighbour_is_absent():
     link.send(0.0, F, 9, b"ab", out)
     (key,) = [k for op, k, _ in out if op == A.TIMER]
     out = []
-    link.on_timer(P.t1, F, key >> 3, out)
+    link.on_timer(P.t1, F, key >> SLOT_BITS, out)
     assert out == [(A.LINE, F, 0)]
     assert owner.calls[-1] == ("link_absent", F)
     assert link.state(F) == L.IDLE and not (link.queue and link.queue[F])
@@ -172,7 +173,7 @@ def test_a_replaced_timer_is_ignored():
     link.on_line(0.0, F, 1, [])
     link.on_line(link.t[L.FRAME_END + F], F, 0, [])  # delivered: the T1 timer is stale now
     out = []
-    link.on_timer(P.t1, F, key >> 3, out)
+    link.on_timer(P.t1, F, key >> SLOT_BITS, out)
     assert out == [] and "link_absent" not in owner.names()
 
 
@@ -182,7 +183,7 @@ def _unacknowledged(link):
     link.send(0.0, F, 9, b"ab", out)
     (key,) = [k for op, k, _ in out if op == A.TIMER]
     link.on_line(0.0, F, 1, [])
-    return key >> 3
+    return key >> SLOT_BITS
 
 
 def test_a_lost_frame_is_sent_again_after_a_random_back_off():
@@ -209,11 +210,11 @@ def test_a_frame_lost_max_tries_times_is_given_up():
         (key,) = [k for op, k, _ in out if op == A.TIMER]
         link.on_line(now, F, 0, [])  # the receiver's T2 runs out: its line falls
         out = []
-        link.on_timer(now, F, key >> 3, out)  # the back-off is over: request again
+        link.on_timer(now, F, key >> SLOT_BITS, out)  # the back-off is over: request again
         assert link.state(F) == L.REQ
         (key,) = [k for op, k, _ in out if op == A.TIMER]
         link.on_line(now, F, 1, [])  # answered; the frame goes and is lost again
-        token = key >> 3
+        token = key >> SLOT_BITS
     out = []
     link.on_timer(now, F, token, out)
     assert owner.calls[-1] == ("link_gave_up", F, 9)
@@ -235,7 +236,7 @@ def test_an_answer_with_no_data_in_t2_backs_off_and_lets_the_line_fall():
     (key,) = [k for op, k, _ in out if op == A.TIMER]
     link.on_line(0.01, B, 0, [])  # it gave up meanwhile
     out = []
-    link.on_timer(wait, B, key >> 3, out)
+    link.on_timer(wait, B, key >> SLOT_BITS, out)
     assert out[0] == (A.LINE, B, 0) and link.state(B) == L.BACKOFF
     ((_, backoff),) = timers(out)
     assert P.t3 <= backoff < P.t3 + P.t1
@@ -251,12 +252,12 @@ def test_a_line_held_high_that_never_brings_data_is_an_absent_neighbour():
     while link.state(B) != L.IDLE:
         (key,) = [k for op, k, _ in out if op == A.TIMER]
         out = []
-        link.on_timer(now, B, key >> 3, out)  # T2 ran out; the line is still High
+        link.on_timer(now, B, key >> SLOT_BITS, out)  # T2 ran out; the line is still High
         expiries += 1
         if link.state(B) == L.BACKOFF:
             (key,) = [k for op, k, _ in out if op == A.TIMER]
             out = []
-            link.on_timer(now, B, key >> 3, out)  # back-off over: answer the line again
+            link.on_timer(now, B, key >> SLOT_BITS, out)  # back-off over: answer the line again
             assert link.state(B) == L.ANS
     assert expiries == P.max_tries
     assert owner.calls[-1] == ("link_absent", B)
@@ -348,7 +349,7 @@ def test_after_a_reset_the_old_timer_is_stale_and_a_send_requests_anew():
     (key,) = [k for op, k, _ in out if op == A.TIMER]
     link.reset(F, [])
     out = []
-    link.on_timer(1.0, F, key >> 3, out)  # the answer's T2 timer, from before the reset
+    link.on_timer(1.0, F, key >> SLOT_BITS, out)  # the answer's T2 timer, from before the reset
     assert out == [] and link.state(F) == L.IDLE
     out = []
     link.send(1.0, F, 9, b"x", out)  # the line we saw is forgotten: we request, not answer
@@ -373,7 +374,7 @@ def test_answers_without_data_are_counted_on_their_own_connector():
     out = []
     link.on_line(0.0, F, 1, out)
     (key,) = [k for op, k, _ in out if op == A.TIMER]
-    link.on_timer(0.1, F, key >> 3, [])
+    link.on_timer(0.1, F, key >> SLOT_BITS, [])
     assert link.b[L.RX_TRIES + F] == 1 and link.b[L.RX_TRIES + 0] == 0
 
 

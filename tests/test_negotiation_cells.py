@@ -21,7 +21,7 @@ from conro.core.negotiation import (
 )
 from conro.core.params import LinkParams
 from conro.core.ports import B, F, L, R
-from conro.core.registry import K_ECHO, K_EXPLORE, K_START, K_SYNC, SLOT_SYNC
+from conro.core.registry import K_ECHO, K_EXPLORE, K_START, K_SYNC, SLOT_BITS, SLOT_MASK, SLOT_SYNC
 from conro.core.rng import Rng
 from conro.core.rules import hold_table
 from conro.core.shape import (
@@ -140,7 +140,7 @@ def test_alone_a_module_terminates_at_once_as_a_caterpillar_and_arms_the_sync():
     wave = ctl.hop_time(START_SIZE)
     assert neg.lead == wave  # height 0: one hop
     (timer,) = [(k, d) for op, k, d in out if op == 4]
-    assert timer[0] & 7 == SLOT_SYNC and timer[1] == SYNC_PERIOD
+    assert timer[0] & SLOT_MASK == SLOT_SYNC and timer[1] == SYNC_PERIOD
 
 
 def test_a_better_explore_makes_the_module_join_with_that_connector_as_parent():
@@ -297,7 +297,7 @@ def test_the_root_decides_the_gait_and_starts_every_child_with_its_place():
     task, key, info, total, depth, gait, role, axial, lead, age = start
     assert (c, kind, total, depth, gait, axial) == (F, K_START, 4, 1, G_CATERPILLAR, 1)
     assert abs(lead - 4 * hop) < 1e-6  # a 32-bit float on the wire
-    (sync,) = [(k & 7, d) for op, k, d in out if op == 4]
+    (sync,) = [(k & SLOT_MASK, d) for op, k, d in out if op == 4]
     assert sync == (SLOT_SYNC, SYNC_PERIOD)  # 1.5 waves are far less than 10 s
 
 
@@ -397,11 +397,11 @@ def test_the_root_resends_the_reference_every_sync_period():
     ((key, delay),) = [(k, d) for op, k, d in out if op == 4]
     ctl.take()
     out = []
-    neg.on_sync_timer(0.1 + delay, key >> 3, out)
+    neg.on_sync_timer(0.1 + delay, key >> SLOT_BITS, out)
     assert [(c, k) for c, k, _ in ctl.take()] == [(F, K_SYNC)]
     ((key2, delay2),) = [(k, d) for op, k, d in out if op == 4]
-    assert delay2 == SYNC_PERIOD and key2 >> 3 == (key >> 3) + 1
-    neg.on_sync_timer(20.0, key >> 3, [])  # a stale timer
+    assert delay2 == SYNC_PERIOD and key2 >> SLOT_BITS == (key >> SLOT_BITS) + 1
+    neg.on_sync_timer(20.0, key >> SLOT_BITS, [])  # a stale timer
     assert ctl.take() == []
 
 

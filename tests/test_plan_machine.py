@@ -3,6 +3,8 @@ acting module's dock or undock, the outcome travelling back, the next step, the 
 that would cut its own way back, the step timeout and the hand-over to the next task.
 """
 
+from types import SimpleNamespace
+
 from conro.core import actions as A
 from conro.core.params import LinkParams
 from conro.core.plan import (
@@ -10,6 +12,7 @@ from conro.core.plan import (
     DO_UNDOCK,
     Plan,
     decode_done,
+    decode_move,
     decode_plan,
     encode_done,
     encode_plan,
@@ -18,7 +21,7 @@ from conro.core.plan import (
     push_hop,
 )
 from conro.core.ports import B, F, L, R
-from conro.core.registry import K_PLAN, K_PLAN_DONE, SLOT_PLAN
+from conro.core.registry import K_MOVE, K_PLAN, K_PLAN_DONE, SLOT_BITS, SLOT_MASK, SLOT_PLAN
 from conro.core.tasks import MOVE, STOP
 
 STEP_TIMEOUT = LinkParams().step_timeout
@@ -31,10 +34,21 @@ class Ctl:
         self.p = LinkParams()
         self.sent = []  # (connector, kind, decoded payload)
         self.finished = []  # (then, priority)
+        self.prober = SimpleNamespace(topo=0b1111)
+        self.pitch = self.yaw = 127
+        self.posed = False
+        self._out = []
+
+    def move_joint(self, joint, step, out):
+        setattr(self, ("pitch", "yaw")[joint], step)
+        out.append((A.JOINT, joint, step))
+
+    def hop_time(self, payload_bytes):
+        return 0.05
 
     def send_message(self, now, c, kind, payload, out):
         assert isinstance(now, float) and isinstance(out, list)
-        decode = decode_plan if kind == K_PLAN else decode_done
+        decode = {K_PLAN: decode_plan, K_MOVE: decode_move}.get(kind, decode_done)
         self.sent.append((c, kind, decode(payload)))
 
     def plan_finished(self, now, then, priority, out):
@@ -77,7 +91,7 @@ def test_the_origin_acts_itself_on_a_step_with_an_empty_path():
     assert [(op, a) for op, a, b in out if op == A.NOTE] == [(A.NOTE, "plan")]
     assert acts(out, A.UNDOCK) == [(A.UNDOCK, F)]
     ((key, delay),) = [(a, b) for op, a, b in out if op == A.TIMER]
-    assert key & 7 == SLOT_PLAN and delay == STEP_TIMEOUT
+    assert key & SLOT_MASK == SLOT_PLAN and delay == STEP_TIMEOUT
     out = []
     plan.docked(0.5, F, True, out)
     assert ("plan_done", 1) in [(a, b) for op, a, b in out if op == A.NOTE]
@@ -96,6 +110,9 @@ def test_a_step_travels_its_path_and_its_outcome_comes_back_the_same_way():
     assert (c, kind, ahead, back) == (F, K_PLAN, (0, 0), (1, B))
     out = []
     actor.on_plan(0.2, B, step, do, conn, ahead, back, out)
+    assert acts(out, A.DOCK, A.SENSE) == [(A.SENSE, L)]  # a dock is guided: it looks first
+    out = []
+    actor.sensed(0.3, L, (255, 0, 0), out)  # strong and centred
     assert acts(out, A.DOCK) == [(A.DOCK, L)]
     actor.docked(0.7, L, True, [])
     ((c, kind, (step, ok, back)),) = actor.ctl.take()
@@ -117,7 +134,7 @@ def test_the_next_step_leaves_only_when_the_last_one_is_confirmed():
     plan.docked(0.5, R, True, out)  # not the connector of the step under way
     assert out == [] and plan.index == 0
     plan.docked(0.5, F, True, out)
-    assert acts(out, A.DOCK, A.UNDOCK) == [(A.DOCK, R)] and plan.index == 1
+    assert acts(out, A.DOCK, A.UNDOCK, A.SENSE) == [(A.SENSE, R)] and plan.index == 1
     ((_, delay),) = [(a, b) for op, a, b in out if op == A.TIMER]
     assert delay == STEP_TIMEOUT
 
@@ -126,8 +143,9 @@ def test_a_failed_step_ends_the_plan_and_hands_over_to_the_next_task():
     ctl = Ctl()
     plan = Plan(ctl)
     plan.begin(0.0, (((), R, DO_DOCK), ((), F, DO_UNDOCK)), MOVE, 1, [])
+    plan.sensed(0.1, R, (250, 0, 0), [])  # DOCK
     out = []
-    plan.docked(0.5, R, False, out)
+    plan.docked(21.0, R, False, out)  # the latch found nothing, past the guidance's time
     assert ("plan_failed", 1) in [(a, b) for op, a, b in out if op == A.NOTE]
     assert acts(out, A.DOCK, A.UNDOCK) == []  # the second step never leaves
     assert ctl.finished == [(MOVE, 1)]
@@ -139,10 +157,10 @@ def test_a_step_not_confirmed_in_time_ends_the_plan():
     out = []
     plan.begin(0.0, (((F,), R, DO_DOCK),), MOVE, 0, out)
     ((key, _),) = [(a, b) for op, a, b in out if op == A.TIMER]
-    plan.on_timer(STEP_TIMEOUT - 1, (key >> 3) - 1, [])  # a stale timer: nothing
+    plan.on_timer(STEP_TIMEOUT - 1, (key >> SLOT_BITS) - 1, [])  # a stale timer: nothing
     assert ctl.finished == []
     out = []
-    plan.on_timer(STEP_TIMEOUT, key >> 3, out)
+    plan.on_timer(STEP_TIMEOUT, key >> SLOT_BITS, out)
     assert ("plan_failed", 1) in [(a, b) for op, a, b in out if op == A.NOTE]  # step 1
     assert ctl.finished == [(MOVE, 0)]
     plan.on_done(40.0, F, 0, True, (0, 0), [])  # a late confirmation changes nothing
@@ -194,7 +212,7 @@ def test_a_stale_step_timer_or_confirmation_is_ignored_once_the_next_step_is_out
     ((first, _),) = [(a, b) for op, a, b in out if op == A.TIMER]
     plan.on_done(1.0, F, 0, True, (0, 0), [])  # step 0 confirmed: step 1 leaves
     assert plan.index == 1
-    plan.on_timer(STEP_TIMEOUT, first >> 3, [])  # the first step's timer, long replaced
+    plan.on_timer(STEP_TIMEOUT, first >> SLOT_BITS, [])  # the first step's timer, long replaced
     plan.on_done(1.5, F, 0, True, (0, 0), [])  # and a copy of its confirmation
     assert plan.index == 1 and ctl.finished == []
     plan.on_done(2.0, F, 1, True, (0, 0), [])

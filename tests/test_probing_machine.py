@@ -12,7 +12,7 @@ from conro.core.controller import Controller
 from conro.core.params import LinkParams
 from conro.core.ports import B, F, L, R
 from conro.core.probing import NEVER, Prober
-from conro.core.registry import K_PING, TICK_KEY
+from conro.core.registry import K_PING, SLOT_MASK, TICK_KEY
 from conro.core.wire import decode_frame
 
 P = LinkParams()
@@ -105,7 +105,7 @@ def test_a_ping_nobody_answers_reports_the_connector_gone():
     ctl, t = settled_module()
     t = t - P.tick + P.probe_period + 0.01
     acts = ctl.on_timer(t, tick_key(ctl))
-    (key,) = [k for op, k, _ in acts if op == A.TIMER and k & 7 == F]
+    (key,) = [k for op, k, _ in acts if op == A.TIMER and k & SLOT_MASK == F]
     acts = ctl.on_timer(t + P.t1, key)
     assert notes(acts, "absent") == [F]
     assert notes(acts, "topology") == [(1 << F, 0)]

@@ -39,18 +39,20 @@ from .messages import (
     stamp,
 )
 from .negotiation import Negotiation
-from .plan import Plan, decode_done, decode_plan
+from .plan import Plan, decode_done, decode_move, decode_plan, stamp_wait
 from .probing import Prober, topology_note
 from .registry import (
     K_APP,
     K_ECHO,
     K_EXPLORE,
+    K_MOVE,
     K_PING,
     K_PLAN,
     K_PLAN_DONE,
     K_START,
     K_SYNC,
     SLOT_BEHAVIOUR,
+    SLOT_MOTION,
     SLOT_PLAN,
     SLOT_PROBE,
     SLOT_SYNC,
@@ -62,6 +64,7 @@ from .registry import (
 from .rng import Rng
 from .rules import hold_table
 from .shape import GAIT_NAMES
+from .tasks import RECONFIGURE
 from .wire import OVERHEAD
 
 _HOLD = hold_table(GAIT_NAMES)
@@ -83,6 +86,7 @@ class Controller:
         "runner",
         "plan",
         "pending",
+        "posed",
         "_out",
         "on_probe",
     )
@@ -106,6 +110,9 @@ class Controller:
         self.runner = None  # the behaviour being run, made when the first one starts
         self.plan = None  # reconfiguration plans: made when one passes through this module
         self.pending = None  # a task given before probing settled, taken up when it has
+        # A plan's motion put the joints where they are: under reconfigure they stay there
+        # (the safe pose would undo the plan's work at every re-negotiation of the plan).
+        self.posed = False
         self._out = None  # the actions of the event being handled (for the callbacks)
 
     # -- what the module knows of itself -------------------------------------------------
@@ -158,6 +165,8 @@ class Controller:
                 self.neg.on_sync_timer(now, token, out)
         elif slot == SLOT_PLAN and self.plan is not None:
             self.plan.on_timer(now, token, out)
+        elif slot == SLOT_MOTION and self.plan is not None:
+            self.plan.on_ramp_timer(now, token, out)
         return out
 
     def on_line(self, now, c, level):
@@ -341,6 +350,11 @@ class Controller:
             if m is not None:
                 self._plan().on_plan(now, c, *m, out)
                 return
+        elif kind == K_MOVE:
+            m = decode_move(payload)
+            if m is not None:
+                self._plan().on_move(now, c, *m)
+                return
         elif kind == K_PLAN_DONE:
             m = decode_done(payload)
             if m is not None:
@@ -358,6 +372,8 @@ class Controller:
         """The payload of a frame that leaves now, with its time fields filled in."""
         if kind in STAMPED_KINDS and self.neg is not None:
             return stamp(payload, self.neg.stamp_age(now, transit))
+        if kind == K_MOVE and self.plan is not None:
+            return stamp_wait(payload, self.plan.move_wait(now, transit))
         return payload
 
     def link_absent(self, now, c):
@@ -398,7 +414,16 @@ class Controller:
         return self.p.t3 + self.p.frame_time(payload_bytes + OVERHEAD)
 
     def behaviour_start(self, now, neg, out):
-        """The component agreed: select this module's behaviour and run it in step."""
+        """The component agreed: select this module's behaviour and run it in step.  Under
+        reconfigure a module that a plan's motion has posed keeps its pose."""
+        if neg.task == RECONFIGURE and self.posed:
+            self.behaviour_stop()
+            out.append((NOTE, "posed", None))
+            return
+        if neg.task != RECONFIGURE:
+            self.posed = False
+            if self.plan is not None and self.plan.ramp is not None:
+                self.plan.ramp.stop()
         choice = self.rules.select(neg.task, neg.gait, neg.role, neg.axial, neg.total)
         runner = self.runner
         if runner is not None:

@@ -34,6 +34,10 @@ class LinkParams:
         "max_lead",
         # reconfiguration (plan.py)
         "step_timeout",
+        "guide_timeout",
+        "dock_strength",
+        "steer_gain",
+        "guide_patience",
         # derived
         "tick",
         "bit",
@@ -59,6 +63,10 @@ class LinkParams:
         sync_period=10.0,
         max_lead=2.0,
         step_timeout=30.0,
+        guide_timeout=20.0,
+        dock_strength=190,
+        steer_gain=4,
+        guide_patience=8,
     ):
         if baud <= 0 or t1 <= 0 or t2 <= 0 or t3 < 0 or probe_period <= 0:
             raise ValueError("link timing parameters must be positive")
@@ -99,6 +107,16 @@ class LinkParams:
         self.sync_period = sync_period  # between two of the root's re-synchronisations
         self.max_lead = max_lead  # at most this long from the end of negotiation to the step
         self.step_timeout = step_timeout  # for a plan's step to be confirmed
+        # Guided docking (guidance.py): the receiver reading at which a centred connector
+        # docks (about 3 cm on axis: the capture distance), the joint steps turned per
+        # bearing step (a bearing step is 10 degrees, a joint step turns the connector's
+        # axis by about 0.7: under-corrected, so noise does not make it swing), the
+        # centred but weak readings after which it tries the latch anyway, and the time
+        # it has before the dock counts as failed (less than the step's own timeout).
+        self.guide_timeout = guide_timeout
+        self.dock_strength = dock_strength
+        self.steer_gain = steer_gain
+        self.guide_patience = guide_patience
         self.tick = probe_period * pulse_fraction
         self.bit = 1.0 / baud
 

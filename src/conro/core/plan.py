@@ -1,17 +1,26 @@
 """Reconfiguration plans: the module given `reconfigure` has its steps carried out in order.
 
-A plan is a tuple of steps (path, connector, do): `path` is the connector hops from the
-module that received the task to the module that acts, `connector` the connector it docks
-or undocks, `do` DOCK or UNDOCK.  The initiator sends each step along its path (PLAN),
-the acting module carries it out and the outcome travels back along the way it came
-(PLAN_DONE); only then does the next step leave.  (An undock that would cut that very way
+A plan is a tuple of steps, each ending in what it does: (path, connector, do) with do
+DOCK or UNDOCK, where `path` is the connector hops from the module that received the task
+to the module that acts and `connector` the connector it docks or undocks; or a joint
+motion (poses, over, MOVE), where poses is ((path, pitch step, yaw step), ...) of the
+modules that move together and `over` the seconds they take.  The initiator sends each
+step along its path (PLAN, MOVE for each pose of a motion), the acting module carries it
+out and the outcome travels back along the way it came (PLAN_DONE); only when every
+outcome of a step is in does the next step leave.  (An undock that would cut that very way
 back is confirmed first and carried out as soon as the confirmation has crossed the link.)
-When the last step is confirmed the initiator takes up the task that follows (`then`,
-default move): a newer negotiation, so
-the component settles on it with its new shape.  A step that fails (nothing to dock to)
-ends the plan early, with the same hand-over.
+A dock is guided (guidance.py): the acting module aligns its connector on what its
+docking receiver senses before it latches.  A motion (motion.py) starts for every module
+at one moment that the initiator fixes: MOVE carries the wait until it, re-stamped at
+every hop for the time it spent there and on the wire (as START carries the gaits' time
+reference).  When the last step is confirmed the initiator takes up the task that follows
+(`then`, default move): a newer negotiation, so the component settles on it with its new
+shape.  A step that fails (nothing to dock to, a deadline) ends the plan early, with the
+same hand-over.
 
     PLAN       step B | do B | connector B | hops ahead B | ahead I | hops back B | back I
+    MOVE       step B | pitch B | yaw B | over H (10 ms) | hops ahead B | ahead I
+               | hops back B | back I | wait f (s, from the frame's arrival)
     PLAN_DONE  step B | ok B | hops back B | back I
 
 Hops are packed two bits each, first hop in the lowest bits (at most 16 each way).
@@ -19,11 +28,14 @@ Hops are packed two bits each, first hop in the lowest bits (at most 16 each way
 
 import struct
 
-from .actions import DOCK, NOTE, TIMER, UNDOCK
-from .registry import K_PLAN, K_PLAN_DONE, SLOT_PLAN, next_token, timer_key
+from .actions import NOTE, TIMER, UNDOCK
+from .guidance import Guide
+from .motion import Ramp
+from .registry import K_MOVE, K_PLAN, K_PLAN_DONE, SLOT_PLAN, next_token, timer_key
 
 DO_UNDOCK = 0
 DO_DOCK = 1
+DO_MOVE = 2
 
 # -- the machine ---------------------------------------------------------------------------
 # The origin's side: no plan, or one step out (waiting for its outcome).  Any module's
@@ -56,9 +68,12 @@ WHY = {
 }
 
 _PLAN = ">BBBBIBI"
+_MOVE = ">BBBHBIBIf"
 _DONE = ">BBBI"
 PLAN_SIZE = struct.calcsize(_PLAN)
+MOVE_SIZE = struct.calcsize(_MOVE)
 DONE_SIZE = struct.calcsize(_DONE)
+_WAIT_SIZE = 4
 
 
 def pack_hops(hops):
@@ -89,6 +104,25 @@ def decode_plan(b):
     return step, do, connector, (na, va), (nb, vb)
 
 
+def encode_move(step, pitch, yaw, over, ahead, back):
+    """A MOVE; its wait is stamped as it leaves (stamp_wait)."""
+    cs = int(over * 100 + 0.5)
+    cs = cs if cs < 65535 else 65535
+    return struct.pack(_MOVE, step, pitch, yaw, cs, ahead[0], ahead[1], back[0], back[1], 0.0)
+
+
+def decode_move(b):
+    if len(b) != MOVE_SIZE:
+        return None
+    step, pitch, yaw, cs, na, va, nb, vb, wait = struct.unpack(_MOVE, b)
+    return step, pitch, yaw, cs / 100.0, (na, va), (nb, vb), wait
+
+
+def stamp_wait(payload, wait):
+    """A MOVE's payload with its wait (seconds from its arrival to the start) set."""
+    return payload[:-_WAIT_SIZE] + struct.pack(">f", wait)
+
+
 def encode_done(step, ok, back):
     return struct.pack(_DONE, step, 1 if ok else 0, back[0], back[1])
 
@@ -103,7 +137,20 @@ def decode_done(b):
 class Plan:
     """The initiator's side (steps in flight) and any module's part as router or actor."""
 
-    __slots__ = ("ctl", "steps", "index", "then", "priority", "token", "acting", "letting_go")
+    __slots__ = (
+        "ctl",
+        "steps",
+        "index",
+        "then",
+        "priority",
+        "token",
+        "awaiting",
+        "acting",
+        "letting_go",
+        "start",
+        "ramp",
+        "guide",
+    )
 
     def __init__(self, ctl):
         self.ctl = ctl
@@ -112,8 +159,14 @@ class Plan:
         self.then = 0
         self.priority = 0
         self.token = 0
+        self.awaiting = 0  # outcomes of the current step still to come back
         self.acting = None  # (step, connector, way back) of the step this module carries out
         self.letting_go = -1  # a connector to undock once our reply has crossed it
+        # the local start time of the last motion that passed through or reached here (for
+        # the wait of the MOVEs it sends on)
+        self.start = 0.0
+        self.ramp = None  # this module's joint motion (motion.py), made on first use
+        self.guide = None  # its guided dock (guidance.py), made on first use
 
     @property
     def state(self):
@@ -141,8 +194,22 @@ class Plan:
             self.ctl.plan_finished(now, self.then, self.priority, out)
             return
         self.index += 1
-        path, connector, do = self.steps[self.index]
+        step = self.steps[self.index]
         out.append((TIMER, timer_key(self.token, SLOT_PLAN), self.ctl.p.step_timeout))
+        if step[2] == DO_MOVE:
+            poses, over = step[0], step[1]
+            far = 0
+            for pose in poses:
+                far = len(pose[0]) if len(pose[0]) > far else far
+            # Every module starts when the farthest can have heard (a retry each hop).
+            self.start = now + 2 * (far + 1) * self.ctl.hop_time(MOVE_SIZE)
+            self.awaiting = len(poses)
+            for path, pitch, yaw in poses:
+                msg = encode_move(self.index, pitch, yaw, over, pack_hops(path), (0, 0))
+                self._arrive_move(now, msg, out)
+            return
+        path, connector, do = step
+        self.awaiting = 1
         self._arrive(now, self.index, do, connector, pack_hops(path), (0, 0), out)
 
     def on_timer(self, now, token, out):
@@ -152,7 +219,9 @@ class Plan:
 
     def _confirmed(self, now, step, ok, out):
         if self.steps and step == self.index:
-            self._next(now, ok, out)
+            self.awaiting -= 1
+            if not ok or self.awaiting <= 0:
+                self._next(now, ok, out)
 
     # -- every module: routing and acting ------------------------------------------------
     def on_plan(self, now, c, step, do, connector, ahead, back, out):
@@ -172,7 +241,60 @@ class Plan:
             self._reply(now, step, True, back, out)
             return
         self.acting = (step, connector, back)
-        out.append((DOCK if do == DO_DOCK else UNDOCK, connector, None))
+        if do == DO_DOCK:
+            if self.guide is None:
+                self.guide = Guide(self.ctl)
+            self.guide.begin(now, connector, self._guided, out)
+            return
+        out.append((UNDOCK, connector, None))
+
+    def _guided(self, now, ok, out):
+        """Our guided dock is over."""
+        acting = self.acting
+        self.acting = None
+        if acting is not None:
+            self._reply(now, acting[0], ok, acting[2], out)
+
+    # -- joint motions -----------------------------------------------------------------
+    def on_move(self, now, c, step, pitch, yaw, over, ahead, back, wait):
+        """A motion's pose arrived on c (its start `wait` seconds from now)."""
+        out = self.ctl._out
+        self.start = now + wait
+        back = push_hop(back[0], back[1], c)
+        msg = encode_move(step, pitch, yaw, over, ahead, back)
+        self._arrive_move(now, msg, out)
+
+    def _arrive_move(self, now, msg, out):
+        step, pitch, yaw, over, ahead, back, _ = decode_move(msg)
+        if ahead[0] > 0:  # pass it on; link_stamp writes the wait as it leaves
+            hop, n, v = pop_hop(ahead[0], ahead[1])
+            self.ctl.send_message(
+                now, hop, K_MOVE, encode_move(step, pitch, yaw, over, (n, v), back), out
+            )
+            return
+        if self.ramp is None:
+            self.ramp = Ramp(self.ctl)
+        self.ctl.posed = True
+        out.append((NOTE, "motion", (pitch, yaw, over)))
+
+        def moved(now, out):
+            self._reply(now, step, True, back, out)
+
+        self.ramp.run(now, self.start, over, pitch, yaw, moved, out)
+
+    def move_wait(self, now, transit):
+        """The wait a MOVE leaving now carries: from its arrival to the motion's start."""
+        wait = self.start - now - transit
+        return wait if wait > 0.0 else 0.0
+
+    def on_ramp_timer(self, now, token, out):
+        if self.ramp is not None:
+            self.ramp.on_timer(now, token, out)
+
+    def sensed(self, now, c, reading, out):
+        """A reading of c's docking receiver (guided docking)."""
+        if self.guide is not None:
+            self.guide.sensed(now, c, reading, out)
 
     def delivered(self, now, c, kind, out):
         """A frame of ours crossed c: if it was that confirmation, let go now."""
@@ -182,14 +304,13 @@ class Plan:
 
     def docked(self, now, c, ok, out):
         """The host carried out our DOCK or UNDOCK on c."""
+        if self.guide is not None and self.guide.latched(now, c, ok, out):
+            return
         acting = self.acting
         if acting is None or acting[1] != c:
             return
         self.acting = None
         self._reply(now, acting[0], ok, acting[2], out)
-
-    def sensed(self, now, c, reading, out):
-        """A reading of c's docking receiver (guided docking)."""
 
     def on_done(self, now, c, step, ok, back, out):
         """A step's outcome arrived on its way back: pass it on, or take it (the origin)."""

@@ -18,8 +18,20 @@ K_START = 5
 K_SYNC = 6  # the root's periodic time reference
 K_PLAN = 7  # a reconfiguration step on its way (plan.py)
 K_PLAN_DONE = 8  # its outcome on the way back
+K_MOVE = 9  # a joint motion of a plan on its way (plan.py, motion.py)
 
-KIND_NAMES = ("kind0", "ping", "app", "explore", "echo", "start", "sync", "plan", "plan_done")
+KIND_NAMES = (
+    "kind0",
+    "ping",
+    "app",
+    "explore",
+    "echo",
+    "start",
+    "sync",
+    "plan",
+    "plan_done",
+    "move",
+)
 NEGOTIATION_KINDS = (K_EXPLORE, K_ECHO, K_START)
 STAMPED_KINDS = (K_START, K_SYNC)  # their last 4 bytes are an age, written as they leave
 
@@ -29,14 +41,25 @@ def kind_name(kind):
 
 
 # -- timer slots ----------------------------------------------------------------------------
-SLOT_BITS = 3
+SLOT_BITS = 4
 SLOT_MASK = (1 << SLOT_BITS) - 1
 # slots 0..3: the link layer's handshake machine of connector 0..3
 SLOT_PROBE = 4  # the probing tick (token 0: it is never replaced)
 SLOT_BEHAVIOUR = 5  # the running behaviour's next keyframe
 SLOT_SYNC = 6  # the root's next SYNC
 SLOT_PLAN = 7  # the deadline of a reconfiguration step
-SLOT_NAMES = ("link b", "link l", "link r", "link f", "probe", "behaviour", "sync", "plan")
+SLOT_MOTION = 8  # the next whole step of a plan's joint motion
+SLOT_NAMES = (
+    "link b",
+    "link l",
+    "link r",
+    "link f",
+    "probe",
+    "behaviour",
+    "sync",
+    "plan",
+    "motion",
+)
 TOKEN_MASK = 0xFFFF  # tokens wrap: a timer lives far less than 65,536 replacements
 
 

@@ -16,7 +16,8 @@ import yaml
 from pydantic import ValidationError
 
 from ..core.params import LinkParams
-from ..core.plan import DO_DOCK, DO_UNDOCK
+from ..core.joints import deg_to_step
+from ..core.plan import DO_DOCK, DO_MOVE, DO_UNDOCK
 from ..core.ports import index
 from ..core.rules import RuleTable
 from ..core.tasks import make_task, task_code
@@ -36,7 +37,7 @@ DO = {"dock": DO_DOCK, "undock": DO_UNDOCK}
 Source = str | Path | dict[str, Any]  # a path, a YAML text or the data itself
 # (at, index in the file, kind, value): value as each kind of event has it (see Loaded)
 Scheduled = tuple[float, int, str, Any]
-CorePlan = tuple[tuple[tuple[int, ...], int, int], ...]  # ((hops, connector, do), ...)
+CorePlan = tuple[Any, ...]  # core/plan.py: ((hops, connector, do) | (poses, over, MOVE), ...)
 
 
 class Loaded:
@@ -305,11 +306,21 @@ def _plan(where: str, key: str, cfg: Configuration, task: Task, mm: "ModuleModel
 
 
 def core_plan(steps: Iterable[Step]) -> CorePlan:
-    """Today's controller plan, ((hops, connector, do), ...): its docks and undocks (an
-    approach goes as a dock; joint motions are not carried yet)."""
-    out = []
+    """The controller's plan (core/plan.py): (hops, connector, do) of each dock, undock
+    and approach (an approach goes as a guided dock: the moving piece's crawl is not
+    carried yet), and ((hops, pitch step, yaw step), ...), over, MOVE) of each motion."""
+    out: list[Any] = []
     for step in steps:
         if isinstance(step, Motion):
+            poses = tuple(
+                (
+                    tuple(index(c) for c in p.path),
+                    deg_to_step(p.pitch),
+                    deg_to_step(p.yaw),
+                )
+                for p in step.poses
+            )
+            out.append((poses, step.over, DO_MOVE))
             continue
         do = DO_UNDOCK if isinstance(step, Undock) else DO_DOCK
         out.append((tuple(index(c) for c in step.path), index(step.connector), do))
