@@ -65,7 +65,8 @@ STORM_SEEDS = range(24)
 
 def small_storm(seed):
     """A storm for both interpreters: up to 10 modules, loss, drift, every topology event,
-    competing tasks and a reconfiguration plan (let go of a link, dock it again)."""
+    competing tasks and a reconfiguration plan (let go of a link, a joint motion that
+    leaves the connector off its partner, a guided dock that finds it again)."""
     import random
 
     sys.path.insert(0, str(ROOT / "tests"))
@@ -87,10 +88,17 @@ def small_storm(seed):
             mine = [x for x in sorted(robot.links) if x[0] in robot.live() and x[2] in robot.live()]
             if mine:
                 a, c, b = mine[rng.randrange(len(mine))]
-                steps = (((), "blrf".index(c), 0), ((), "blrf".index(c), 1))  # undock, dock
+                # undock, move away and back (a bit off the aligned pose), dock under guidance
+                pitch, yaw = rng.randint(110, 144), rng.randint(100, 154)
+                off = (((), pitch + rng.randint(-12, 12), yaw + rng.randint(-30, 30)),)
+                steps = (
+                    ((), "blrf".index(c), 0),
+                    (off, round(rng.uniform(0.2, 1.5), 2), 2),
+                    ((), "blrf".index(c), 1),
+                )
                 task = make_task("reconfigure", 1) + (steps, task_code("move"))
                 events.append(("task", t, a, task))
-                contacts[(a, "blrf".index(c))] = (b, 0)
+                contacts[(a, "blrf".index(c))] = (b, 0, pitch, yaw)
         else:
             ev = _event(rng, robot, what, t, added)
             if ev is not None:
@@ -156,8 +164,19 @@ def test_storms_with_loss_drift_and_plans_give_the_same_trace_on_micropython(tmp
     assert cpy.returncode == 0, cpy.stderr[-2000:]
     out = cpy.stdout
     assert out.count("== storm") == len(STORM_SEEDS)
-    for what in ("note plan ", "undock", "note retry", "note swapped", "note agreed"):
+    for what in (
+        "note plan ",
+        "undock",
+        "note retry",
+        "note swapped",
+        "note agreed",
+        "note motion",
+        "note guiding",
+        "sensed",
+        "note plan_done",
+    ):
         assert what in out, f"no storm exercised {what!r}"
+    assert any(f"dock {c} 1" in out for c in (1, 2, 3)), "no guided dock caught"
     if mpy_out != out:
         a, b = mpy_out.splitlines(), out.splitlines()
         k = next(k for k in range(min(len(a), len(b))) if a[k] != b[k])

@@ -7,7 +7,9 @@ links the controllers by their connectors, delivers handshake edges (in the orde
 raised), frames after T3 and their byte time, pulses with their signatures; loss and clock
 drift come from the core's own generator, so both interpreters draw the same numbers.
 Topology events (detach, attach, add, remove, fail), loss changes, tasks with priorities
-and reconfiguration plans (a DOCK succeeds where the storm says the connectors meet).
+and reconfiguration plans with joint motions and guided docks (a DOCK succeeds where the
+storm says the connectors meet; the docking receiver reads an integer model of how far
+the module's joints are from the storm's aligned pose).
 
 Every action of every module is printed with its time in whole microseconds.
 """
@@ -20,8 +22,9 @@ from conro.core.params import LinkParams
 from conro.core.rng import Rng, derive_seed
 from conro.core.rules import RuleTable
 
-BOOT, TIMER, LINE, FRAME, WORLD, DOCKED = 0, 1, 2, 3, 4, 5
+BOOT, TIMER, LINE, FRAME, WORLD, DOCKED, SENSED = 0, 1, 2, 3, 4, 5, 6
 DOCK_TIME = 0.5
+SENSE_TIME = 0.1
 
 
 class Host:
@@ -33,7 +36,10 @@ class Host:
         self.seed = seed
         self.loss = loss
         self.until = until
-        self.contacts = contacts  # {(module, connector): (module, connector)} for docks
+        # {(module, connector): (module, connector, pitch, yaw)}: a dock's partner and the
+        # joint steps at which the two connectors are aligned
+        self.contacts = contacts
+        self.joints = {}  # (module number, joint) -> step, as commanded
         self.names = []
         self.index = {}
         self.ctl = []
@@ -120,7 +126,10 @@ class Host:
                 start = t + self.p.t3 / self.rate[i]
                 self.at(start + self.p.frame_time(len(b)), FRAME, q >> 2, q & 3, (i * 4 + a, b))
             elif op == A.JOINT:
+                self.joints[(i, a)] = b
                 self.log(t, i, "joint %d %d" % (a, b))
+            elif op == A.SENSE:
+                self.at(t + SENSE_TIME, SENSED, i, a, None)
             elif op == A.DOCK or op == A.UNDOCK:
                 self.dock(i, t, a, op == A.DOCK)
             elif op == A.NOTE:
@@ -136,7 +145,9 @@ class Host:
         ok = False
         if docking:
             other = self.contacts.get((self.names[i], c))
-            if other is not None and port not in self.peer:
+            off = self.offset(i, c)
+            near = off is not None and off[0] >= 150  # the capture range
+            if near and port not in self.peer:
                 j = self.index[other[0]]
                 if self.alive[j] and (c == 0) != (other[1] == 0):
                     ok = self.attach((self.names[i], c, other[0], other[1]))
@@ -145,6 +156,29 @@ class Host:
             self.detach_port(port)
         self.log(t, i, "%s %d %d" % ("dock" if docking else "undock", c, 1 if ok else 0))
         self.at(t + DOCK_TIME, DOCKED, i, c, ok)
+
+    def reading(self, i, c):
+        """What connector c of module i senses: nothing without a partner or when lost,
+        else a strength falling with the joints' distance from the aligned pose and a
+        bearing of a step per 8 servo steps (integers: both interpreters agree)."""
+        lost = self.rng.uniform() < 0.1
+        off = self.offset(i, c)
+        if off is None or lost:
+            return None
+        strength, dy, dp = off
+        return (strength, max(-3, min(3, dy // 8)), max(-3, min(3, dp // 8)))
+
+    def offset(self, i, c):
+        """(strength, yaw and pitch steps from the aligned pose) or None: no partner."""
+        other = self.contacts.get((self.names[i], c))
+        if other is None or (i * 4 + c) in self.peer:
+            return None
+        dy = other[3] - self.joints.get((i, 1), 127)
+        dp = other[2] - self.joints.get((i, 0), 127)
+        if c == 0:
+            dy = -dy  # a back connector turns the other way (core/guidance.py)
+        strength = 255 - 3 * (abs(dy) + abs(dp))
+        return None if strength < 4 else (strength, dy, dp)
 
     def world(self, t, ev):
         what = ev[0]
@@ -194,6 +228,10 @@ class Host:
                 if self.peer.get(src) != i * 4 + a:
                     continue  # the link broke in flight
                 acts = ctl.on_frame(now, a, data)
+            elif kind == SENSED:
+                reading = self.reading(i, a)
+                self.log(t, i, "sensed %d %s" % (a, plain(reading)))
+                acts = ctl.on_sense(now, a, reading)
             else:
                 acts = ctl.on_dock(now, a, b)
             self.do(i, t, acts)
