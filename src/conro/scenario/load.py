@@ -227,11 +227,12 @@ def follow(cfg: Configuration, start: str, hops: Iterable[str]) -> str | None:
     return here
 
 
-def _plan(where: str, key: str, cfg: Configuration, task: Task, mm: "ModuleModel") -> list[Step]:
-    """(steps, core plan) of a task's hand-written plan: the steps as conro.plan.steps
-    forms, each path followed on the robot as it is when the step leaves (`to:` paths on
-    the robot as the task found it), every motion within the joint range; the core plan
-    as today's controller takes it, ((hops, connector, do), ...) of the docks and undocks."""
+def _plan(
+    where: str, key: str, cfg: Configuration, task: Task, mm: "ModuleModel"
+) -> tuple[list[Step], Configuration]:
+    """(steps, robot after them) of a task's hand-written plan: the steps as
+    conro.plan.steps forms, each path followed on the robot as it is when the step leaves
+    (`to:` paths on the robot as the task found it), every motion within the joint range."""
     start, now = cfg, cfg
     steps: list[Step] = []
 
@@ -302,7 +303,7 @@ def _plan(where: str, key: str, cfg: Configuration, task: Task, mm: "ModuleModel
         else:
             steps.append(Approach(tuple(path), connector, to, name))
         now = joined
-    return steps
+    return steps, now
 
 
 def core_plan(steps: Iterable[Step]) -> CorePlan:
@@ -327,8 +328,11 @@ def core_plan(steps: Iterable[Step]) -> CorePlan:
     return tuple(out)
 
 
-def _planned(where: str, key: str, cfg: Configuration, task: Task, mm: "ModuleModel") -> list[Step]:
-    """The steps the planner finds from the robot of the task's time to its `to:` goal."""
+def _planned(
+    where: str, key: str, cfg: Configuration, task: Task, mm: "ModuleModel"
+) -> tuple[list[Step], Configuration]:
+    """(steps, goal): the steps the planner finds from the robot of the task's time to its
+    `to:` goal."""
     from ..plan import PlanError, plan
 
     assert task.to is not None  # called for a task with a goal
@@ -341,7 +345,7 @@ def _planned(where: str, key: str, cfg: Configuration, task: Task, mm: "ModuleMo
         steps, _ = plan(cfg, goal, task.module, mm)
     except PlanError as e:
         raise ScenarioError(where, key + ".to", str(e)) from None
-    return steps
+    return steps, goal
 
 
 def _alive(
@@ -376,9 +380,10 @@ def _replay(
                 task = make_task(value.name, value.priority)
                 steps: list[Step] | None = None
                 if value.plan:
-                    steps = _plan(where, key, cfg, value, mm)
+                    # later events meet the robot as the plan leaves it
+                    steps, cfg = _plan(where, key, cfg, value, mm)
                 elif value.to is not None:
-                    steps = _planned(where, key, cfg, value, mm)
+                    steps, cfg = _planned(where, key, cfg, value, mm)
                 if steps is not None:
                     task = task + (core_plan(steps), task_code(value.then))
                 out.append((ev.at, i, kind, (value.module, task, value, steps)))
