@@ -11,6 +11,7 @@ class Recording(KinematicBody):
     """The simulator's body, writing down every call the world makes."""
 
     def __init__(self):
+        super().__init__()
         self.calls = []
 
     def bind(self, world):
@@ -91,11 +92,15 @@ def test_a_body_may_refuse_a_module_before_the_world_records_it():
 
 
 def test_a_dock_asks_the_body_for_its_partner_and_links_it_as_a_dock():
-    body = Recording()
+    class Reaching(Recording):
+        def dock_partner(self, i, c):
+            self.calls.append(("dock_partner", i, c))
+            return (0, 0) if (i, c) == (1, 3) else None  # m2.f reaches m1.b: a loop
+
+    body = Reaching()
     world = make_world("snake:2", body=body)
-    world.contacts[("m2", 3)] = ("m1", 0)  # m2.f reaches m1.b: a loop
     world.run(1.0)
     body.calls.clear()
     world._dock(1, world.engine.now, 3, True)
-    assert body.calls == [("attach", 7, 0, "dock", -1)]
+    assert body.calls == [("dock_partner", 1, 3), ("attach", 7, 0, "dock", -1)]
     assert world.peer[7] == 0

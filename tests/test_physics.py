@@ -320,7 +320,7 @@ def test_paper_experiments_hold_with_physics(name):
 
 
 def test_a_plan_whose_docks_are_out_of_reach_fails_cleanly_with_physics():
-    # snake-to-t's plan names docks that the simulator grants through `to:`; in physics
+    # snake-to-t's plan names docks by `to:`, which no host grants any more; in physics
     # nothing moves the connectors into the capture range, so the docks fail, the plan
     # reports it, and m4's piece goes on with `move` as it is (the piece that the first
     # undock cut off was never given a task, so it waits).

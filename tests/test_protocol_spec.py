@@ -128,12 +128,11 @@ def test_a_re_negotiation_after_a_cut_is_one_wave_in_each_piece():
 
 
 def test_a_plan_runs_through_the_controllers_and_hands_over_to_move():
-    # m2 lets m3 go, then docks it again (the simulator docks where `contacts` says).
+    # m2 lets m3 go, then docks it again (m3 stays where it was: within capture range).
     from conro.core.plan import DO_DOCK, DO_UNDOCK
     from conro.core.tasks import task_code
 
     world = make_world("snake:3", params=P, seed=1, observer=Observer(frames=True))
-    world.contacts[("m2", 3)] = ("m3", 0)
     steps = (((), 3, DO_UNDOCK), ((), 3, DO_DOCK))
     task = make_task("reconfigure", 1) + (steps, task_code("move"))
     world.schedule(T0, "task", ("m2", task))
@@ -195,7 +194,6 @@ def test_a_plan_travels_to_the_module_that_acts_and_its_outcome_comes_back():
     from conro.core.tasks import task_code
 
     world = make_world("snake:3", params=P, seed=1, observer=Observer(frames=True))
-    world.contacts[("m2", 3)] = ("m3", 0)
     steps = (((3,), 3, DO_UNDOCK), ((3,), 3, DO_DOCK), ((3,), 0, DO_UNDOCK))
     task = make_task("reconfigure", 1) + (steps, task_code("move"))
     world.schedule(T0, "task", ("m1", task))

@@ -16,7 +16,8 @@ moment are handled (`run`).
 """
 
 import math
-from collections.abc import Callable, Collection, Iterator
+import random
+from collections.abc import Callable, Collection
 from typing import TYPE_CHECKING, Any, cast
 
 import mujoco
@@ -24,9 +25,12 @@ import numpy as np
 
 from ..core.joints import step_to_deg
 from ..core.ports import B
+from ..core.rng import derive_seed
 from ..kinematics.capture import dock_partner
 from ..kinematics.frames import ConnectorPose, Vec
+from ..kinematics.infrared import Infrared, sense
 from ..sim.body import How
+from ..sim.kinematic import IR_SALT, free_partners
 from ..sim.world import PortLink, World
 from .errors import PhysicsError
 from .geometry import connector_at, connector_frame, layout, mate_pose, standing_rings, yaw_quat
@@ -77,6 +81,7 @@ class MujocoBody:
         self.external_joints = False
         self._speed = math.radians(mm.servo_speed) * mm.control_period
         self.motion_log = Motion(self)
+        self.ir = Infrared()  # the docking receivers' model (kinematics.infrared)
         self._stand_rings()
 
     def _stand_rings(self) -> None:
@@ -95,6 +100,7 @@ class MujocoBody:
     # -- the host interface: building ----------------------------------------------------
     def bind(self, world: World) -> None:
         self.world = world
+        self.rng = random.Random(derive_seed(world.seed, IR_SALT))  # infrared noise
 
     def built(self) -> None:
         mujoco.mj_forward(self.m, self.d)
@@ -182,17 +188,15 @@ class MujocoBody:
         """The nearest free connector that a DOCK on connector c of module i can capture
         (conro.kinematics.capture, the rule every host uses)."""
         mujoco.mj_kinematics(self.m, self.d)
-        w = self.world
+        partners = free_partners(self.world, i, c, self.connector)
+        return dock_partner(self.mm, c, self.connector(i, c), partners)
 
-        def free() -> Iterator[tuple[tuple[int, int], int, ConnectorPose]]:
-            for j in range(len(w.names)):
-                if j == i or not (w.present[j] and w.alive[j]):
-                    continue
-                for cj in (1, 2, 3) if c == B else (B,):
-                    if w.peer[j * 4 + cj] < 0:
-                        yield (j, cj), cj, self.connector(j, cj)
-
-        return dock_partner(self.mm, c, self.connector(i, c), free())
+    def sense(self, i: int, c: int) -> tuple[int, int, int] | None:
+        """What connector c of module i's infrared receiver senses (kinematics.infrared)."""
+        mujoco.mj_kinematics(self.m, self.d)
+        emitters = ((cj, pose) for _, cj, pose in free_partners(self.world, i, c, self.connector))
+        got = sense(self.ir, c, self.connector(i, c), emitters, self.rng)
+        return None if got is None else (got.strength, got.horizontal, got.vertical)
 
     def connector(self, i: int, c: int) -> ConnectorPose:
         """(point, outward normal, up) of connector c of module number i, from MuJoCo."""
@@ -202,9 +206,10 @@ class MujocoBody:
         return self.d.xpos[bid] + mat @ point, mat @ normal, mat[:, 2].copy()
 
     # -- joints and scenario events ------------------------------------------------------
-    def joint(self, i: int, t: float, joint: int, step: int) -> None:
+    def joint(self, i: int, t: float, joint: int, step: int) -> bool:
         if not self.external_joints:
             self.target[self.slot[i] * 2 + joint] = math.radians(step_to_deg(step))
+        return True  # a servo stalls physically against what it meets, never refused
 
     def remove(self, i: int) -> None:
         k = self.slot[i]

@@ -16,7 +16,7 @@ import itertools
 import math
 from collections import deque
 from collections.abc import Iterable, Iterator, Mapping, Sequence
-from typing import cast
+from typing import Any, cast
 
 import numpy as np
 
@@ -25,7 +25,7 @@ from ..core.ports import NAMES, B
 from ..kinematics.capture import meets
 from ..kinematics.collide import collisions, lowest_point
 from ..kinematics.fk import Link, Poses, forward
-from ..kinematics.frames import flat_pose
+from ..kinematics.frames import Dimensions, Transform, flat_pose
 from ..model.configuration import Configuration
 from ..model.graph import component, components
 from ..physics.model import ModuleModel
@@ -127,14 +127,35 @@ def start_state(mm: ModuleModel, robot: Configuration, origin: str) -> State:
         root = origin if origin in piece else min(piece - backed or piece)
         part = forward(mm, own, {}, {root: flat_pose(mm, 0.0, y)})
         if part.loops:
-            turn = {m: (0.0, 2 * math.pi / len(piece)) for m in piece}
-            q, part, err = close_loops(mm, own, turn, root, part.back[root], _joints(piece, 1))
-            if err < CLOSED:
+            closed = close_piece(mm, own, root, part.back[root])
+            if closed is not None:
+                q, part = closed
                 angles.update(q)
         poses.back.update(part.back)
         poses.front.update(part.front)
         y += 1.0  # pieces a metre apart
     return State(links, angles, poses)
+
+
+def close_piece(
+    mm: Dimensions, links: Sequence[Link], root: str, pose: Transform
+) -> tuple[dict[str, tuple[float, ...]], Poses] | None:
+    """(angles, poses) that close the loops of the piece of `links` lying flat, its yaw
+    joints alone bent (from an even turn each), or None if they cannot."""
+    piece = {m for a, _, b in links for m in (a, b)} | {root}
+    turn = {m: (0.0, 2 * math.pi / len(piece)) for m in piece}
+    q, poses, err = close_loops(mm, links, turn, root, pose, _joints(piece, 1))
+    return (q, poses) if err < CLOSED else None
+
+
+def loop_closer(
+    mm: Dimensions, links: list[tuple[int, int, int]], root: int, pose: Transform
+) -> dict[int, tuple[float, ...]] | None:
+    """close_piece's angles alone, over module numbers (the planner's code takes any
+    keys; its types say names): the simulator's way to close a starting loop
+    (sim.kinematic.Closer), as start_state closes the planner's."""
+    closed = close_piece(mm, cast(Any, links), cast(Any, root), pose)
+    return None if closed is None else cast(Any, closed[0])
 
 
 def _joints(piece: Iterable[str], kinds: int) -> list[Joint]:

@@ -8,11 +8,11 @@ from typing import TYPE_CHECKING, Any, cast
 import numpy as np
 import numpy.typing as npt
 
-from ..core.ports import index
 from ..core.registry import kind_name
 from ..core.rules import RuleTable
-from ..plan.steps import Approach, Dock, Step
+from ..plan.search import loop_closer
 from ..sim.build import link_ports
+from ..sim.kinematic import KinematicBody
 from ..sim.observer import Observer
 from ..sim.world import World
 from .epochs import EpochLog, components, describe
@@ -77,9 +77,7 @@ class Result:
 def _schedule(world: World, loaded: Loaded) -> None:
     for at, _, kind, value in loaded.events:
         if kind == "task":
-            module, task, _, steps = value
-            if steps:
-                world.schedule(at, "call", _contacts(steps))
+            module, task, _, _ = value  # a plan's `to:` is for people: docks find their own
             world.schedule(at, "task", (module, task))
         elif kind in ("attach", "detach"):
             world.schedule(at, kind, link_ports(value))
@@ -87,25 +85,6 @@ def _schedule(world: World, loaded: Loaded) -> None:
             world.schedule(at, "add", (value.module, [link_ports(x) for x in value.links]))
         else:  # remove, fail: a module name; loss: a probability
             world.schedule(at, kind, value)
-
-
-def _contacts(steps: Iterable[Step]) -> Callable[[World, float], None]:
-    """Tell the world where each docking step's connector will find its partner.
-
-    The simulator has no geometry yet: a plan's `to:` (resolved to module names when the
-    scenario loaded) stands for the docking guidance that brings the two connectors
-    together.  A host with geometry (physics) decides by the capture rule instead.
-    """
-
-    def register(world: World, t: float) -> None:
-        for step in steps:
-            if isinstance(step, (Dock, Approach)):
-                world.contacts[(step.actor, index(step.connector))] = (
-                    step.to.module,
-                    index(step.to.connector),
-                )
-
-    return register
 
 
 def _caption(
@@ -168,7 +147,12 @@ def _world(loaded: Loaded, trace: bool, physics: "ModuleModel | None") -> World:
     )
     links = [link_ports(link) for link in robot.iter_links()]
     if physics is None:
-        return World(robot.modules, links, loaded.params, **kw)
+        from ..physics.model import ModuleModel
+
+        # the simulator's geometry: the module's dimensions, loops closed as the planner does
+        mm = loaded.physics if loaded.physics is not None else ModuleModel()
+        body = KinematicBody(mm, close=loop_closer)
+        return World(robot.modules, links, loaded.params, body=body, **kw)
     from ..physics.world import PhysicsWorld
 
     extra = [value.module for _, _, kind, value in loaded.events if kind == "add"]

@@ -2,16 +2,20 @@
 
 `World` is the protocol's runtime, the same for every host: the controllers, the event
 engine, link delivery and timing, probing, the link table and the observer.  What differs
-between hosts (where modules are, whether a joint moves anything, which connector a DOCK
-reaches, what time is) sits behind a `Body`, which the world holds and calls at fixed
-moments.  The simulator's body is `KinematicBody`: no geometry, nothing moves, docking
-by the scenario's `contacts`; the physics host's is `conro.physics.body.MujocoBody`.
+between hosts (where modules are, how a joint moves them, which connector a DOCK
+reaches, what a docking receiver senses, what time is) sits behind a `Body`, which the
+world holds and calls at fixed moments.  The simulator's body is `KinematicBody`
+(kinematic.py: forward kinematics, no dynamics); the physics host's is
+`conro.physics.body.MujocoBody`.  Both dock by the same capture rule and sense by the
+same infrared model, from their own poses: no host is told where a DOCK will land.
 
 Ports are numbered as in the world: port i*4+c is connector c of module number i.
 """
 
 from collections.abc import Callable, Collection
 from typing import TYPE_CHECKING, Any, Literal, Protocol
+
+from .kinematic import KinematicBody  # the simulator's body, under its old address
 
 if TYPE_CHECKING:
     from .world import World
@@ -50,8 +54,18 @@ class Body(Protocol):
         """(module number, connector) that a DOCK on connector c of module i reaches
         now, or None.  The world then checks it is free, alive and of the other sex."""
 
-    def joint(self, i: int, t: float, joint: int, step: int) -> None:
-        """Module i's JOINT action at time t: set `joint` (PITCH or YAW) to `step`."""
+    def sense(self, i: int, c: int) -> tuple[int, int, int] | None:
+        """What the docking (infrared) receiver of connector c of module i senses now of
+        the free partner emitters around: None, or (strength 0..255, horizontal and
+        vertical bearing steps; positive: the emitter is to the left, above).  A body
+        draws its noise from random numbers of its own, seeded from the world's seed."""
+        ...
+
+    def joint(self, i: int, t: float, joint: int, step: int) -> bool:
+        """Module i's JOINT action at time t: set `joint` (PITCH or YAW) to `step`.
+        False: the body refused the motion (it would drive a module through another)
+        and the joint stays where it was."""
+        ...
 
     def remove(self, i: int) -> None:
         """Module i was taken away by the scenario (its links are already cut)."""
@@ -70,51 +84,6 @@ class Body(Protocol):
     ) -> dict[str, Any]:
         """Result fields on how a component (module numbers) moved from start to end."""
         ...
-
-
-class KinematicBody:
-    """The simulator's body: no geometry and nothing that moves.  A DOCK reaches what the
-    world's `contacts` (a plan's `to:`) say it does, standing for docking guidance."""
-
-    def bind(self, world: "World") -> None:
-        self.world = world
-
-    def built(self) -> None:
-        pass
-
-    def new_module(self, i: int, name: str, start: bool) -> None:
-        pass
-
-    def attach(self, male: int, female: int, how: How) -> None:
-        pass
-
-    def detach(self, male: int, female: int) -> None:
-        pass
-
-    def dock_partner(self, i: int, c: int) -> tuple[int, int] | None:
-        w = self.world
-        other = w.contacts.get((w.names[i], c))
-        if other is None:
-            return None
-        j = w.index.get(other[0])
-        return None if j is None else (j, other[1])
-
-    def joint(self, i: int, t: float, joint: int, step: int) -> None:
-        pass  # observed by the world; there is no body to move
-
-    def remove(self, i: int) -> None:
-        pass
-
-    def fail(self, i: int) -> None:
-        pass
-
-    def run(self, until: float, events: Callable[[float], int]) -> int:
-        return events(until)
-
-    def motion(
-        self, comp: Collection[int], start: float, end: float, converged_at: float | None
-    ) -> dict[str, Any]:
-        return {"displacement_m": None}
 
 
 __all__ = ["Body", "How", "KinematicBody"]

@@ -17,8 +17,9 @@ Timing:
 * each module's clock runs at 1 + drift (drift uniform in ±drift_ppm, from the seed):
   controllers read and set timers in local seconds.
 
-What the modules' bodies do (joints, welds, docking reach, the host's own clock) is the
-world's `body` (sim/body.py): none in the simulator, MuJoCo's in the physics host.
+What the modules' bodies do (joints, welds, docking reach, docking sensors, the host's
+own clock) is the world's `body` (sim/body.py): forward kinematics in the simulator
+(sim/kinematic.py), MuJoCo's in the physics host.
 """
 
 import gc
@@ -37,8 +38,9 @@ from ..core.rng import derive_seed
 from ..core.rules import RuleTable
 from ..model._bulk import gc_paused
 from ..model.graph import component
-from .body import Body, How, KinematicBody
+from .body import Body, How
 from .engine import Engine
+from .kinematic import KinematicBody
 from .observer import Observer
 
 EV_TIMER = 0
@@ -47,15 +49,17 @@ EV_FRAME = 2
 EV_BOOT = 3
 EV_WORLD = 4  # a topology or loss event from the scenario
 EV_DOCK = 5  # a module's DOCK or UNDOCK is over: tell it how it went
+EV_SENSE = 6  # a module's SENSE is read: tell it what its receiver saw
 
 DOCK_TIME = 0.5  # seconds a latch takes to engage or release
+SENSE_TIME = 0.1  # seconds a docking receiver takes to read
 
 _HOST_SEED_SALT = 0x5EED
 _TOPOLOGY = ("attach", "detach", "add", "remove", "fail")
 
 # Action codes as module globals: the dispatch in _do is the host's hottest code.
 _TIMER, _LINE, _PROBE, _SEND, _NOTE = A.TIMER, A.LINE, A.PROBE, A.SEND, A.NOTE
-_JOINT, _DOCK, _UNDOCK = A.JOINT, A.DOCK, A.UNDOCK
+_JOINT, _DOCK, _UNDOCK, _SENSE = A.JOINT, A.DOCK, A.UNDOCK, A.SENSE
 
 PortLink = tuple[str, int, str, int]  # (male module, male connector, female module, its c)
 Action = tuple[int, Any, Any]  # (op, a, b), as the controller returns them
@@ -121,9 +125,6 @@ class World:
         self.sent_by = array("q")  # frames sent by each module (repeats included)
         # called as f(world, t) before a topology event
         self.before_change: Callable[[World, float], None] | None = None
-        # Where a module's connector can dock: {(module, connector): (module, connector)}.
-        # The simulator has no geometry; a host that has it (physics) decides by distance.
-        self.contacts: dict[tuple[str, int], tuple[str, int]] = {}
         self.frames_lost = 0
         self.pulses_lost = 0
         # handshake edges of this instant, not yet delivered: (port, level)
@@ -305,9 +306,12 @@ class World:
                 self.obs.note(t, i, a, b)
             elif op == _JOINT:
                 self.obs.joint(t, i, a, b)
-                self.body.joint(i, t, a, b)
+                if self.body.joint(i, t, a, b) is False:  # a servo stalled against a module
+                    self.obs.note(t, i, "blocked", (a, b))
             elif op == _DOCK or op == _UNDOCK:
                 self._dock(i, t, a, op == _DOCK)
+            elif op == _SENSE:
+                eng.at(t + SENSE_TIME, EV_SENSE, i, a)
         if self._edges and not self._draining:
             self._drain(t)
 
@@ -489,6 +493,11 @@ class World:
             elif kind == EV_DOCK:
                 if alive[i]:
                     do(i, t, ctl[i].on_dock(t * rate[i], a, b))
+            elif kind == EV_SENSE:
+                if alive[i]:
+                    reading = self.body.sense(i, a)
+                    self.obs.note(t, i, "sensed", (a, reading))
+                    do(i, t, ctl[i].on_sense(t * rate[i], a, reading))
             elif kind == EV_BOOT:
                 if alive[i]:
                     self.obs.note(t, i, "boot", None)

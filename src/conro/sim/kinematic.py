@@ -1,0 +1,263 @@
+"""The simulator's body: modules with geometry and no dynamics (sim.body.Body).
+
+Every module's pose follows from its joints and its links: forward kinematics
+(conro.kinematics.fk) over each piece from the piece's anchor (pieces.py).  A JOINT sets
+the joint at once (no servo speed, no gravity); a DOCK captures by the rule every host uses
+(conro.kinematics.capture) and a SENSE reads the infrared model (conro.kinematics.infrared)
+from those poses.
+
+* The starting robot lies flat, each piece at y = (its lowest module number) metres, so
+  that pieces are apart; a starting loop is closed by the `close` function given (the
+  scenario runner passes the planner's inverse kinematics) when it can be, else its
+  joints stay straight and the loop is laid out over a spanning tree: its closing links
+  are then only links.
+* Lazy: poses are computed when a DOCK, a SENSE or a collision check asks, and kept
+  until a joint or a link of the piece changes, so that JOINT stays O(1) on big robots.
+* Collisions: in a piece of at most COLLIDE_LIMIT modules that has no loop, a joint
+  motion whose end pose would put one of its modules' boxes into another's
+  (kinematics.collide) is refused: the joint stays where it was, as a stalled servo
+  does.  Bigger pieces, and loops (whose tree layout is not where the modules are once
+  the joints move), are not checked.  Nor are two pieces against each other: with no
+  forces, one cannot push the other away as it would (a snake just cut would stall
+  against its other half), so they may overlap.
+* A hand (a scenario's attach, an added module's links) moves the smaller piece to
+  where the link puts it, as the physics host's hand does; a dock between two pieces
+  does the same (the connectors were within the capture distance: a small step).
+
+`mm` is the module's dimensions (kinematics.frames.Dimensions, e.g. a physics
+ModuleModel: the scenario runner passes it); without it, the default ModuleModel is
+imported when first needed (sim does not depend on physics at import time).
+"""
+
+import math
+import random
+from array import array
+from collections.abc import Callable, Collection, Iterator
+from typing import TYPE_CHECKING, Any, cast
+
+from ..core.joints import step_to_deg
+from ..core.ports import B
+from ..core.rng import derive_seed
+from ..kinematics.capture import dock_partner
+from ..kinematics.collide import collisions
+from ..kinematics.fk import Poses, forward
+from ..kinematics.frames import ConnectorPose, Dimensions, Transform, flat_pose
+from ..kinematics.infrared import Infrared, sense
+from .pieces import Link, Piece, reach
+
+if TYPE_CHECKING:
+    from .body import How
+    from .world import World
+
+COLLIDE_LIMIT = 64  # modules: bigger pieces are not checked for collisions (O(1) joints)
+CLOSE_LIMIT = 64  # modules: bigger starting loops are not closed by inverse kinematics
+IR_SALT = 0x1ED  # a body's own random numbers (infrared noise), from the scenario seed
+
+# close(mm, links, anchor, anchor pose) -> {module: (pitch, yaw) radians} or None
+Closer = Callable[[Dimensions, list[Link], int, Transform], dict[int, tuple[float, ...]] | None]
+Candidate = tuple[tuple[int, int], int, ConnectorPose]  # ((module, c), c, pose)
+
+
+def _default_model() -> Dimensions:
+    from ..physics.model import ModuleModel  # lazily: the physics layer is above sim
+
+    return ModuleModel()
+
+
+def _forward(
+    mm: Dimensions,
+    links: list[Link],
+    angles: dict[int, tuple[float, float]],
+    roots: dict[int, Transform],
+) -> Poses:
+    """kinematics.fk.forward over module numbers (it takes any keys; its types say names)."""
+    return forward(mm, cast(Any, links), cast(Any, angles), cast(Any, roots))
+
+
+def free_partners(
+    world: "World", i: int, c: int, connector: Callable[[int, int], ConnectorPose]
+) -> Iterator[Candidate]:
+    """Free connectors of the other kind on present, alive modules other than i: what a
+    DOCK or a SENSE on connector c of module i may find (every host asks the same)."""
+    present, alive, peer = world.present, world.alive, world.peer
+    kinds = (1, 2, 3) if c == B else (B,)
+    for j in range(len(world.names)):
+        if j == i or not (present[j] and alive[j]):
+            continue
+        for cj in kinds:
+            if peer[j * 4 + cj] < 0:
+                yield (j, cj), cj, connector(j, cj)
+
+
+class KinematicBody:
+    def __init__(
+        self,
+        mm: Dimensions | None = None,
+        ir: Infrared | None = None,
+        close: Closer | None = None,
+    ) -> None:
+        self._mm = mm
+        self.ir = ir if ir is not None else Infrared()
+        self.close = close
+        self.angles = array("d")  # (pitch, yaw) of each module, radians as commanded
+        self.piece: list[Piece] = []  # module number -> its piece
+
+    @property
+    def mm(self) -> Dimensions:
+        if self._mm is None:
+            self._mm = _default_model()
+        return self._mm
+
+    # -- building ------------------------------------------------------------------------
+    def bind(self, world: "World") -> None:
+        self.world = world
+        self.rng = random.Random(derive_seed(world.seed, IR_SALT))
+
+    def built(self) -> None:
+        """Close the starting loops (before any joint is commanded)."""
+        if self.close is None:
+            return
+        seen: set[int] = set()
+        for p in self.piece:
+            if id(p) in seen:
+                continue
+            seen.add(id(p))
+            if len(p.links) >= len(p.members) and len(p.members) <= CLOSE_LIMIT:
+                q = self.close(self.mm, list(p.links), p.anchor, self._anchor_pose(p))
+                for m, (pitch, yaw) in (q or {}).items():
+                    self.angles[2 * m] = pitch
+                    self.angles[2 * m + 1] = yaw
+                p.poses = None
+
+    def new_module(self, i: int, name: str, start: bool) -> None:
+        self.angles.extend((0.0, 0.0))
+        self.piece.append(Piece(i, None))
+
+    def attach(self, male: int, female: int, how: "How") -> None:
+        i, c, j = male >> 2, male & 3, female >> 2
+        link = (i, c, j)
+        p, q = self.piece[i], self.piece[j]
+        if p is not q:
+            # the bigger piece stays where it is and takes the other in (union by size)
+            if (len(p.members), -p.anchor) < (len(q.members), -q.anchor):
+                p, q = q, p
+            if how == "start":  # nothing is placed yet: anchor at the lowest number
+                p.anchor = min(p.anchor, q.anchor)
+            for m in q.members:
+                self.piece[m] = p
+            p.members |= q.members
+            p.links.update(q.links)
+        p.links[link] = None
+        p.poses = None
+
+    def detach(self, male: int, female: int) -> None:
+        i, c, j = male >> 2, male & 3, female >> 2
+        link = (i, c, j)
+        p = self.piece[i]
+        adj = p.adjacency(without=link)
+        side = reach(j, adj)
+        if i in side:  # a loop's link: the piece holds together
+            del p.links[link]
+            p.poses = None
+            return
+        part, end = (reach(i, adj), i) if p.anchor in side else (side, j)
+        # the part cut off is anchored at its end of the link, where it is just now
+        pose = p.poses.back[end] if p.poses is not None else self._back_via_tree(p, end)
+        del p.links[link]
+        q = Piece(end, pose)
+        q.members = part
+        q.links = {x: None for x in p.links if x[0] in part}
+        for x in q.links:
+            del p.links[x]
+        for m in part:
+            self.piece[m] = q
+        p.members -= part
+        p.poses = None
+
+    def _back_via_tree(self, p: Piece, m: int) -> Transform:
+        """Module m's back frame by forward kinematics along the tree path only."""
+        path = p.tree_path(m)
+        mods = {p.anchor} | {x for a, _, b in path for x in (a, b)}
+        poses = _forward(self.mm, path, self._angles(mods), {p.anchor: self._anchor_pose(p)})
+        return poses.back[cast(Any, m)]
+
+    def remove(self, i: int) -> None:
+        pass  # its links are cut already: it is a piece of its own, absent
+
+    def fail(self, i: int) -> None:
+        pass  # its latches hold and its joints stay where they are
+
+    # -- geometry ------------------------------------------------------------------------
+    def _anchor_pose(self, p: Piece) -> Transform:
+        if p.pose is None:
+            p.pose = flat_pose(self.mm, 0.0, float(p.anchor))
+        return p.pose
+
+    def _angles(self, modules: Collection[int]) -> dict[int, tuple[float, float]]:
+        """{module: (pitch, yaw)} as the servos reach them: clipped to the joint range."""
+        lim = math.radians(self.mm.joint_range)
+        a = self.angles
+        return {
+            m: (max(-lim, min(lim, a[2 * m])), max(-lim, min(lim, a[2 * m + 1]))) for m in modules
+        }
+
+    def _poses(self, p: Piece) -> Any:
+        if p.poses is None:
+            roots = {p.anchor: self._anchor_pose(p)}
+            p.poses = _forward(self.mm, list(p.links), self._angles(p.members), roots)
+        return p.poses
+
+    def connector(self, i: int, c: int) -> ConnectorPose:
+        """(point, outward normal, up) of connector c of module number i, in the world."""
+        return self._poses(self.piece[i]).connector(i, c)
+
+    def dock_partner(self, i: int, c: int) -> tuple[int, int] | None:
+        return dock_partner(
+            self.mm, c, self.connector(i, c), free_partners(self.world, i, c, self.connector)
+        )
+
+    def sense(self, i: int, c: int) -> tuple[int, int, int] | None:
+        emitters = ((cj, pose) for _, cj, pose in free_partners(self.world, i, c, self.connector))
+        got = sense(self.ir, c, self.connector(i, c), emitters, self.rng)
+        return None if got is None else (got.strength, got.horizontal, got.vertical)
+
+    # -- joints --------------------------------------------------------------------------
+    def joint(self, i: int, t: float, joint: int, step: int) -> bool:
+        """Set the joint; False (and the joint unchanged) if the motion is refused."""
+        k = 2 * i + joint
+        new = math.radians(step_to_deg(step))
+        old = self.angles[k]
+        if new == old:
+            return True
+        p = self.piece[i]
+        self.angles[k] = new
+        before = p.poses
+        p.poses = None
+        if len(p.members) > COLLIDE_LIMIT or len(p.links) >= len(p.members):
+            return True
+        hits = self._hits(p)
+        if hits:
+            after = p.poses
+            self.angles[k], p.poses = old, before
+            if hits - self._hits(p):  # it drives a module into another: refused
+                return False
+            self.angles[k], p.poses = new, after
+        return True
+
+    def _hits(self, p: Piece) -> set[tuple[int, int]]:
+        """Pairs of overlapping modules of piece p (poses of now)."""
+        mods: Any = sorted(p.members)  # module numbers for names, as in _forward
+        pairs: Any = collisions(self.mm, self._poses(p), mods)
+        return set(pairs)
+
+    # -- the clock and results -----------------------------------------------------------
+    def run(self, until: float, events: Callable[[float], int]) -> int:
+        return events(until)
+
+    def motion(
+        self, comp: Collection[int], start: float, end: float, converged_at: float | None
+    ) -> dict[str, Any]:
+        return {"displacement_m": None}
+
+
+__all__ = ["COLLIDE_LIMIT", "IR_SALT", "Closer", "KinematicBody", "free_partners"]

@@ -1,0 +1,206 @@
+"""The simulator's geometry (sim.kinematic): poses by forward kinematics from the joints,
+docking by the capture rule, the infrared receivers, and motions refused on collision."""
+
+import math
+import time
+
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from conro.core import actions as A
+from conro.core.joints import PITCH, YAW, deg_to_step, step_to_deg
+from conro.core.ports import B, F
+from conro.kinematics.fk import forward
+from conro.kinematics.frames import flat_pose
+from conro.kinematics.infrared import Infrared
+from conro.model import configuration
+from conro.physics.model import ModuleModel
+from conro.plan import plan
+from conro.plan.steps import Dock, Motion
+from conro.sim.build import make_world, schedule
+from conro.sim.kinematic import COLLIDE_LIMIT, KinematicBody
+
+MM = ModuleModel()
+EXACT = Infrared(noise=0.0, bearing_noise=0.0, loss=0.0)  # no noise: readings compare
+
+
+def ring_pose():
+    """{module: (pitch, yaw) steps} and the dock of the planner's snake:8 -> loop:8."""
+    steps, _ = plan(configuration("snake:8"), configuration("loop:8"), "m1")
+    motion, dock = steps
+    assert isinstance(motion, Motion) and isinstance(dock, Dock)
+    return {p.actor: (deg_to_step(p.pitch), deg_to_step(p.yaw)) for p in motion.poses}, dock
+
+
+def command(world, name, joint, step, t=0.0):
+    """A module's JOINT action, carried out by the world as a controller's would be."""
+    world._do(world.index[name], t, [(A.JOINT, joint, step)])
+
+
+def dock_notes(world):
+    return [(world.names[i], d) for _, i, what, d in world.obs.records if what == "dock"]
+
+
+def test_the_world_has_no_contacts_any_more():
+    assert not hasattr(make_world("snake:2"), "contacts")
+
+
+def test_a_dock_succeeds_in_the_planners_ring_pose_and_fails_straight():
+    poses, dock = ring_pose()
+    assert (dock.actor, dock.connector, dock.to.module, dock.to.connector) == ("m1", "b", "m8", "f")
+    world = make_world("snake:8")
+    world._dock(0, 0.0, B, True)  # straight: m8.f is a snake's length away
+    assert world.peer[0] == -1 and dock_notes(world) == [("m1", (B, False))]
+    for name, (pitch, yaw) in poses.items():
+        command(world, name, PITCH, pitch)
+        command(world, name, YAW, yaw)
+    assert world.body.dock_partner(0, B) == (7, F)
+    world._dock(0, 0.0, B, True)
+    assert world.peer[0] == 7 * 4 + F and dock_notes(world)[-1] == ("m1", (B, True))
+
+
+def test_a_dock_with_physics_finds_the_partner_by_the_same_rule():
+    pytest.importorskip("mujoco")
+    from conro.physics.world import PhysicsWorld
+    from conro.sim.build import link_ports
+
+    poses, _ = ring_pose()
+    cfg = configuration("snake:8")
+    links = [link_ports(x) for x in cfg.iter_links()]
+    world = PhysicsWorld(cfg.modules, links, make_world("snake:1").p, model=MM)
+    body = world.body
+    assert body.dock_partner(0, B) is None  # straight
+    body.external_joints = True  # the test drives the servos, not the controllers
+    for name, (pitch, yaw) in poses.items():
+        k = body.slot[world.index[name]]
+        body.target[2 * k] = math.radians(step_to_deg(pitch))
+        body.target[2 * k + 1] = math.radians(step_to_deg(yaw))
+    world.run(2.5)
+    assert body.dock_partner(0, B) == (7, F)
+
+
+def test_the_infrared_reading_grows_as_the_connectors_approach():
+    world = make_world("snake:8")
+    world.body.ir = EXACT
+    assert world.body.sense(0, B) is None  # straight: out of range
+    strengths = []
+    for deg in (30, 37, 40, 43, 45):  # m8.f comes round to m1.b: 35 cm, ..., 0.1 cm apart
+        for name in world.names:
+            command(world, name, YAW, deg_to_step(deg))
+        got = world.body.sense(0, B)
+        strengths.append(0 if got is None else got[0])
+    assert strengths[0] == 0 and strengths[1] > 0
+    assert strengths == sorted(strengths) and strengths[-1] > 200
+    assert world.body.sense(0, F) is None  # the partners of f are back connectors, linked
+
+
+def test_a_sense_action_is_read_after_the_sense_time_and_noted():
+    from conro.sim.world import SENSE_TIME
+
+    world = make_world("snake:8", seed=2)
+    world.body.ir = EXACT
+    for name in world.names:
+        command(world, name, YAW, deg_to_step(45))
+    world._do(0, 0.0, [(A.SENSE, B, None)])
+    world.run(SENSE_TIME * 0.9)
+    assert not [r for r in world.obs.records if r[2] == "sensed"]
+    world.run(SENSE_TIME * 1.1)
+    ((t, i, _, (c, reading)),) = [r for r in world.obs.records if r[2] == "sensed"]
+    assert (t, i, c) == (pytest.approx(SENSE_TIME), 0, B) and reading[0] > 100
+
+
+def test_a_motion_through_another_module_is_refused_and_noted():
+    world = make_world("snake:6")
+    for name in ("m1", "m2", "m3", "m4"):
+        command(world, name, YAW, deg_to_step(65))
+    before = world.body.connector(5, F)
+    command(world, "m5", YAW, deg_to_step(65), t=1.0)  # the tail would run into the head
+    assert [(t, world.names[i], d) for t, i, w, d in world.obs.records if w == "blocked"] == [
+        (1.0, "m5", (YAW, deg_to_step(65)))
+    ]
+    assert (world.body.connector(5, F)[0] == before[0]).all()  # the servo stalled
+    command(world, "m5", YAW, deg_to_step(20), t=2.0)  # a smaller bend is fine
+    assert sum(r[2] == "blocked" for r in world.obs.records) == 1
+
+
+def test_a_split_keeps_every_pose_and_each_part_moves_on_its_own():
+    world = make_world("snake:6")
+    for name in world.names:
+        command(world, name, YAW, deg_to_step(20))
+    body = world.body
+    where = {(i, c): body.connector(i, c)[0] for i in range(6) for c in (B, F)}
+    schedule(world, 0.5, "detach", "m3.f-m4.b")
+    world.run(0.6)
+    assert all((body.connector(i, c)[0] == p).all() for (i, c), p in where.items())
+    command(world, "m5", YAW, deg_to_step(-20), t=0.6)
+    assert (body.connector(0, B)[0] == where[(0, B)]).all()  # the other part stays
+    assert (body.connector(3, B)[0] == where[(3, B)]).all()  # m4, its part's anchor, too
+    assert not (body.connector(5, F)[0] == where[(5, F)]).all()
+    assert body.dock_partner(2, F) == (3, B)  # the cut ends still meet: they dock again
+
+
+def test_an_added_module_is_placed_where_its_link_puts_it():
+    world = make_world("snake:2")
+    command(world, "m2", YAW, deg_to_step(30))
+    schedule(world, 0.5, "add", ("m3", ["m2.f-m3.b"]))
+    world.run(0.6)
+    body = world.body
+    here, there = body.connector(1, F), body.connector(2, B)
+    assert math.dist(here[0], there[0]) < 1e-9
+    assert here[1] @ there[1] == pytest.approx(-1.0)
+
+
+def test_a_starting_loop_is_closed_when_the_runner_gives_the_closer():
+    from conro.plan.search import loop_closer
+    from conro.sim.build import link_ports
+    from conro.sim.world import World
+
+    cfg = configuration("loop:8")
+    links = [link_ports(x) for x in cfg.iter_links()]
+    world = World(
+        cfg.modules, links, make_world("snake:1").p, body=KinematicBody(MM, close=loop_closer)
+    )
+    body = world.body
+    ((a, c, b),) = [(a, c, b) for a, c, b in body.piece[0].links if a == 7 or b == 0]
+    here, there = body.connector(a, c), body.connector(b, B)
+    assert math.dist(here[0], there[0]) < 1e-3
+
+
+@settings(max_examples=25, deadline=None)
+@given(
+    st.sampled_from(["snake:5", "hexapod", "quadruped"]),
+    st.lists(st.tuples(st.integers(0, 30), st.integers(0, 1), st.integers(0, 254)), max_size=30),
+)
+def test_the_poses_agree_with_forward_kinematics(shape, moves):
+    cfg = configuration(shape)
+    world = make_world(cfg)
+    body = world.body
+    n = len(world.names)
+    angles = {}
+    for k, joint, step in moves:
+        i = k % n
+        if body.joint(i, 0.0, joint, step):  # refused motions leave the joint as it was
+            pair = list(angles.get(world.names[i], (0.0, 0.0)))
+            lim = MM.joint_range
+            pair[joint] = math.radians(max(-lim, min(lim, step_to_deg(step))))
+            angles[world.names[i]] = tuple(pair)
+    links = [(x[0], x.male_index, x[2]) for x in cfg.iter_links()]
+    want = forward(MM, links, angles, {world.names[0]: flat_pose(MM, 0.0, 0.0)})
+    for i, name in enumerate(world.names):
+        for c in range(4):
+            got, expected = body.connector(i, c), want.connector(name, c)
+            for u, v in zip(got, expected, strict=True):
+                assert u == pytest.approx(v, abs=1e-9)
+
+
+def test_joints_stay_cheap_on_a_big_snake():
+    world = make_world("snake:1000")
+    body = world.body
+    assert len(body.piece[0].members) > COLLIDE_LIMIT
+    t = time.perf_counter()
+    for k in range(20000):
+        body.joint(k % 1000, 0.0, k & 1, 100 + k % 50)
+    elapsed = time.perf_counter() - t
+    assert elapsed < 0.5  # about 0.01 s measured: no kinematics per joint
+    assert body.dock_partner(0, B) is None  # the kinematics, when asked
