@@ -102,7 +102,7 @@ def test_scenarios_lists_each_shipped_one_on_a_line(capsys):
     assert main(["scenarios"]) == 0
     lines = capsys.readouterr().out.splitlines()
     names = [line.split()[0] for line in lines if line and not line.startswith("in ")]
-    assert "quadruped-split" in names and "snake-to-t" in names and len(names) == 7
+    assert "quadruped-split" in names and "snake-to-t" in names and len(names) == 9
     assert all(len(line) <= 110 for line in lines[:7])
 
 

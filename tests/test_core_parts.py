@@ -41,7 +41,7 @@ def test_a_frame_is_its_payload_and_four_bytes_and_refused_beyond_max_frame():
 
 
 def test_kinds_and_tasks_have_names_and_unknown_ones_get_a_number():
-    assert [registry.kind_name(k) for k in range(1, 9)] == [
+    assert [registry.kind_name(k) for k in range(1, 10)] == [
         "ping",
         "app",
         "explore",
@@ -50,9 +50,10 @@ def test_kinds_and_tasks_have_names_and_unknown_ones_get_a_number():
         "sync",
         "plan",
         "plan_done",
+        "move",
     ]
     assert registry.kind_name(0) == "kind0" and registry.kind_name(40) == "kind40"
-    assert registry.kind_name(9) == "kind9"  # one past the last kind
+    assert registry.kind_name(10) == "kind10"  # one past the last kind
     assert [tasks.task_name(c) for c in range(4)] == ["none", "move", "stop", "reconfigure"]
     assert tasks.task_name(4) == "task4" and tasks.task_name(-1) == "task-1"
     assert [tasks.task_code(n) for n in ("move", "stop", "reconfigure")] == [1, 2, 3]

@@ -8,7 +8,7 @@ import pytest
 
 from conro.core import negotiation as N
 from conro.core.ports import B, F, L
-from conro.core.registry import K_EXPLORE, K_START, K_SYNC, SLOT_SYNC, key_token
+from conro.core.registry import K_EXPLORE, K_START, K_SYNC, SLOT_SYNC, key_token, timer_key
 from conro.core.tasks import MOVE, STOP
 from test_negotiation_cells import BIG, SMALL, neg_with
 
@@ -36,7 +36,7 @@ def in_state(state, settled=True):
 
 
 def sync_timer(neg):
-    return key_token(neg.sync_token << 3 | SLOT_SYNC)
+    return key_token(timer_key(neg.sync_token, SLOT_SYNC))
 
 
 def kinds(ctl):

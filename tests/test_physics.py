@@ -161,7 +161,7 @@ SELF_DOCK = {
     "name": "self-dock",
     "robot": "snake:2",
     "physics": COARSE,
-    "until": 12.0,
+    "until": 25.0,  # past the guidance's 20 s
     "events": [
         {
             "at": 1.0,

@@ -6,6 +6,8 @@ from pathlib import Path
 
 import pytest
 
+from conro.core.params import LinkParams
+
 from conro.cli.main import main
 from conro.scenario import ScenarioError, run_scenario
 
@@ -107,14 +109,15 @@ def test_snake_to_t_docks_by_the_capture_rule_not_by_its_to():
     result = run_scenario(SCENARIOS / "snake-to-t.yaml")
     evs = [(r["ev"], r.get("c"), r.get("ok")) for r in result.world.obs.dicts()]
     docks = [e for e in evs if e[0] in ("undock", "dock", "plan_failed")]
-    assert docks == [("undock", "f", True), ("dock", "r", False), ("plan_failed", None, None)]
+    assert docks[0] == ("undock", "f", True) and docks[-1] == ("plan_failed", None, None)
+    assert set(docks[1:-1]) == {("dock", "r", False)}  # guidance tries, and nothing catches
 
 
 def test_a_dock_with_nothing_in_reach_fails_and_the_plan_ends():
     source = {
         "name": "no-reach",
         "robot": "snake:3",
-        "until": 10.0,
+        "until": 25.0,
         "events": [
             {
                 "at": 1.0,
@@ -136,11 +139,15 @@ def test_a_dock_with_nothing_in_reach_fails_and_the_plan_ends():
     }
     result = run_scenario(source)
     evs = [
-        (r["ev"], r.get("ok"))
+        (r["ev"], r.get("ok"), r["t"])
         for r in result.world.obs.dicts()
-        if r["ev"] in ("dock", "plan_failed")
+        if r["ev"] in ("dock", "plan_failed", "sensed")
     ]
-    assert evs == [("dock", False), ("plan_failed", None)]
+    # nothing is sensed; guidance tries the latch after its patience, again and again,
+    # until its time is up: then the step and the plan have failed
+    assert {e[:2] for e in evs[:-1]} == {("dock", False), ("sensed", None)}
+    assert evs[-1][:2] == ("plan_failed", None)
+    assert evs[-1][2] == pytest.approx(1.0 + LinkParams().guide_timeout, abs=1.5)
 
 
 def test_the_result_file_is_the_same_bytes_for_the_same_seed():

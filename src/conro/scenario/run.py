@@ -245,6 +245,10 @@ _KEPT = (
     "plan",
     "plan_done",
     "plan_failed",
+    "motion",
+    "guiding",
+    "sensed",
+    "blocked",
 )
 
 __all__ = ["Result", "run_scenario"]
