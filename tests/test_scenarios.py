@@ -6,9 +6,8 @@ from pathlib import Path
 
 import pytest
 
-from conro.core.params import LinkParams
-
 from conro.cli.main import main
+from conro.core.params import LinkParams
 from conro.scenario import ScenarioError, run_scenario
 
 SCENARIOS = Path(__file__).resolve().parent.parent / "scenarios"

@@ -15,8 +15,8 @@ from typing import TYPE_CHECKING, Any, NoReturn, cast
 import yaml
 from pydantic import ValidationError
 
-from ..core.params import LinkParams
 from ..core.joints import deg_to_step
+from ..core.params import LinkParams
 from ..core.plan import DO_DOCK, DO_MOVE, DO_UNDOCK
 from ..core.ports import index
 from ..core.rules import RuleTable
