@@ -4,7 +4,7 @@ For each case the robot is given `reconfigure` with a goal (`to:`, planned when 
 scenario loads) at t = 1 s and `then: move`.  Over many seeds (each a different scenario
 seed: boot times, clock drifts, the docking receivers' noise and loss draws; in physics
 also a random start pose, every module's joints bent up to `--jitter` degrees off the
-planned start and the robot turned to a random heading) it prints: success (the last
+planned angle: servo zeros off, as in hand-built modules) it prints: success (the last
 epoch's links are the goal's and its component runs the goal's gait), simulated seconds
 from the task to the new gait's agreement, negotiation/plan messages, and in physics the
 real-time factor during the reconfiguration.
@@ -55,10 +55,10 @@ def one(case, seed, physics, jitter):
     robot, goal, origin, gait, until = CASES[case]
     setup = None
     if physics:
-        from conro.physics.perturb import perturb_start
+        from conro.physics.perturb import servo_zero_errors
 
         def setup(world):
-            perturb_start(world, seed, jitter)
+            servo_zero_errors(world, seed, jitter)
 
     t0 = time.perf_counter()
     result = run_scenario(scenario(case, seed), physics=physics, setup=setup)

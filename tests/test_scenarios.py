@@ -317,3 +317,36 @@ def test_experiment_still_holds_with_heavy_loss(name):
     source["link"] = {"loss": 0.3}
     result = run_scenario(source)
     assert result.ok, [c for c in result.checks if not c["ok"]]
+
+
+def test_the_summary_tells_the_motion_the_guided_dock_and_why_a_plan_failed(capsys):
+    assert main(["run", str(SCENARIOS / "snake-to-loop.yaml")]) == 0
+    out = " ".join(capsys.readouterr().out.split())
+    assert "moves: m1–m8 over" in out and "m1 guides b in: " in out and "docked at" in out
+    assert "done at" in out
+    far = {
+        "name": "far",
+        "robot": "snake:3",
+        "until": 25.0,
+        "events": [
+            {
+                "at": 1.0,
+                "task": {
+                    "module": "m1",
+                    "name": "reconfigure",
+                    "plan": [
+                        {"path": [], "pose": {"pitch": 0, "yaw": 30}, "over": 1.0},
+                        {"path": [], "connector": "b", "do": "dock",
+                         "to": {"path": ["f", "f"], "connector": "f"}},
+                    ],
+                },
+            }
+        ],
+    }  # fmt: skip
+    from conro.present.words import plans
+
+    result = run_scenario(far)
+    (line,) = plans(result.world.obs.dicts())
+    assert "moves: m1 over 1 s" in line
+    assert "FAILED at step 2" in line and "nothing sensed of a partner" in line
+    assert "given up at" in line

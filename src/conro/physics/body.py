@@ -79,6 +79,9 @@ class MujocoBody:
         self.on_step: list[Callable[[PhysicsWorld], None]] = []
         # True: the servos are driven from outside (plan.drive), JOINT actions are ignored
         self.external_joints = False
+        # Each servo's zero as built, off its nominal (radians): none by default; a
+        # benchmark draws calibration errors (physics/perturb.py) that guidance must absorb.
+        self.zero_error = np.zeros(m.nu)
         self._speed = math.radians(mm.servo_speed) * mm.control_period
         self.motion_log = Motion(self)
         self.ir = Infrared()  # the docking receivers' model (kinematics.infrared)
@@ -208,7 +211,8 @@ class MujocoBody:
     # -- joints and scenario events ------------------------------------------------------
     def joint(self, i: int, t: float, joint: int, step: int) -> bool:
         if not self.external_joints:
-            self.target[self.slot[i] * 2 + joint] = math.radians(step_to_deg(step))
+            u = self.slot[i] * 2 + joint
+            self.target[u] = math.radians(step_to_deg(step)) + self.zero_error[u]
         return True  # a servo stalls physically against what it meets, never refused
 
     def remove(self, i: int) -> None:

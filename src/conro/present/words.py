@@ -2,7 +2,7 @@
 
 import re
 from collections.abc import Iterable
-from typing import Any
+from typing import Any, cast
 
 from .names import module_list, natural
 
@@ -56,28 +56,113 @@ def expectation(check: dict[str, Any]) -> str:
     )
 
 
-_STEP = {"dock": "docks", "undock": "undocks"}
+_LETTER = "blrf"
+
+
+class _Told:
+    """One plan being told: its head, its steps in words, how it ended."""
+
+    def __init__(self, r: dict[str, Any]) -> None:
+        self.head = f"{r['m']} was given a plan of {r['arg']} steps at {r['t']:g} s"
+        self.steps: list[str] = []
+        self.end: str | None = None
+        self.t: float | None = None  # when it ended
+        self.moving: tuple[float, list[str], str] | None = None  # (over, modules, line)
+        self.guide: dict[str, Any] | None = None  # the guided dock under way
+
+    def motion(self, r: dict[str, Any]) -> None:
+        """A module began its part of a motion: one line per motion, its modules grow."""
+        over = r["arg"][2]
+        if self.moving is None or self.moving[0] != over or self.steps[-1] != self.moving[2]:
+            self.moving = (over, [], "")
+            self.steps.append("")
+        names = self.moving[1]
+        names.append(r["m"])
+        line = f"moves: {modules(names)} over {over:g} s"
+        self.moving = (over, names, line)
+        self.steps[-1] = line
+
+    def guiding(self, r: dict[str, Any]) -> None:
+        self.guide = {"m": r["m"], "c": _LETTER[r["arg"]], "t": r["t"], "readings": 0,
+                      "nothing": 0, "latches": 0, "best": 0}  # fmt: skip
+
+    def sensed(self, r: dict[str, Any]) -> None:
+        g = self.guide
+        if g is None or g["m"] != r["m"]:
+            return
+        g["readings"] += 1
+        reading = r["arg"][1]
+        if reading is None:
+            g["nothing"] += 1
+        else:
+            g["best"] = max(g["best"], reading[0])
+
+    def latch(self, r: dict[str, Any]) -> None:
+        g = self.guide
+        if g is not None and g["m"] == r["m"] and g["c"] == r["c"]:
+            g["latches"] += 1
+            if r["ok"]:
+                self.steps.append(self._guided(r["t"], "docked"))
+                self.guide = None
+            return
+        mark = "ok" if r["ok"] else "FAILED (nothing within reach)"
+        self.steps.append(f"{r['t']:.2f} s {r['m']} docks {r['c']}: {mark}")
+
+    def _guided(self, t: float, outcome: str) -> str:
+        g = cast(dict[str, Any], self.guide)
+        seen = g["readings"] - g["nothing"]
+        return (
+            f"{g['t']:.2f} s {g['m']} guides {g['c']} in: {g['readings']} readings "
+            f"({seen} of a partner, the strongest {g['best']}/255), {g['latches']} "
+            f"latch{'es' if g['latches'] != 1 else ''}; {outcome} at {t:.2f} s"
+        )
+
+    def undock(self, r: dict[str, Any]) -> None:
+        mark = "ok" if r["ok"] else "FAILED (nothing to let go)"
+        self.steps.append(f"{r['t']:.2f} s {r['m']} undocks {r['c']}: {mark}")
+
+    def over(self, r: dict[str, Any]) -> None:
+        self.t = r["t"]
+        if r["ev"] == "plan_done":
+            self.end = f"done at {r['t']:.2f} s"
+            return
+        why = ""
+        if self.guide is not None:
+            g = self.guide
+            self.steps.append(self._guided(r["t"], "given up"))
+            why = (
+                ": nothing sensed of a partner"
+                if g["readings"] == g["nothing"]
+                else ": the partner was sensed but the latch never caught"
+            )
+        self.end = f"FAILED at step {r['arg']} ({r['t']:.2f} s){why}, then the task after it"
+
+    def line(self) -> str:
+        return "; ".join([self.head, *self.steps, self.end or "not finished"])
 
 
 def plans(trace: Iterable[dict[str, Any]]) -> list[str]:
-    """One line per plan in a trace (dicts as in --trace): given, each step, the end."""
-    out: list[dict[str, Any]] = []
+    """One line per plan in a trace (dicts as in --trace): given, each step (motions, the
+    guided docks with their readings and latches, undocks), how it ended and why."""
+    out: list[_Told] = []
     for r in trace:
         ev = r["ev"]
         if ev == "plan":
-            out.append({"head": f"{r['m']} was given a plan of {r['arg']} steps at {r['t']:g} s",
-                        "steps": [], "end": None, "t": None})  # fmt: skip
-        elif not out:
+            out.append(_Told(r))
             continue
-        elif ev in _STEP and (out[-1]["t"] is None or r["t"] <= out[-1]["t"] + 1e-6):
-            failed = "FAILED (nothing within reach)" if ev == "dock" else "FAILED"
-            mark = "ok" if r["ok"] else failed
-            out[-1]["steps"].append(f"{r['t']:.2f} s {r['m']} {_STEP[ev]} {r['c']}: {mark}")
+        if not out or (out[-1].t is not None and r["t"] > out[-1].t + 1e-6):
+            continue
+        told = out[-1]
+        if ev == "motion":
+            told.motion(r)
+        elif ev == "guiding":
+            told.guiding(r)
+        elif ev == "sensed":
+            told.sensed(r)
+        elif ev == "dock":
+            told.latch(r)
+        elif ev == "undock":
+            told.undock(r)
         elif ev in ("plan_done", "plan_failed"):
-            out[-1]["t"] = r["t"]
-            out[-1]["end"] = (
-                f"done at {r['t']:.2f} s"
-                if ev == "plan_done"
-                else f"FAILED at step {r['arg']} ({r['t']:.2f} s), then the task after it"
-            )
-    return ["; ".join([p["head"], *p["steps"], p["end"] or "not finished"]) for p in out]
+            told.over(r)
+    return [p.line() for p in out]
