@@ -1,6 +1,7 @@
 """Draw the pictures of README.md and docs/ that come from runs: epoch drawings, timelines,
 screenshots of the HTML report (Debian's chromium through Playwright), and the demo's
-physics still and centre-of-mass paths (MuJoCo, as `conro demo` makes them).
+physics still and centre-of-mass paths (MuJoCo, as `conro demo` makes them), and the
+video of a snake closing itself into a loop in MuJoCo with a still from it.
 
     python docs/make_pictures.py
 """
@@ -23,8 +24,8 @@ IMG = ROOT / "docs" / "img"
 EPOCHS = [  # (scenario, epoch, picture)
     ("quadruped-split", 2, "demo-epoch-2.png"),
     ("loop-roll", 1, "epoch-loop-roll.png"),
-    ("snake-to-t", 4, "epoch-snake-to-t-4.png"),
-    ("snake-to-t", 5, "epoch-snake-to-t-5.png"),
+    ("snake-to-loop", 1, "epoch-snake-to-loop-1.png"),
+    ("snake-to-loop", 2, "epoch-snake-to-loop-2.png"),
     ("snake-lengths", 1, "epoch-snake-lengths.png"),
 ]
 ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
@@ -39,7 +40,7 @@ def main():
         fig = epoch_figure(results[name], n)
         fig.savefig(IMG / picture, dpi=100)
         plt.close(fig)
-    draw_timeline(results["snake-to-t"], IMG / "timeline-snake-to-t.png")
+    draw_timeline(results["snake-to-loop"], IMG / "timeline-snake-to-loop.png")
     from playwright.sync_api import sync_playwright
 
     with tempfile.TemporaryDirectory() as tmp, sync_playwright() as p:
@@ -52,7 +53,26 @@ def main():
         page.screenshot(path=IMG / "report.png")
         browser.close()
     physics_pictures()
+    snake_to_loop_video()
     return 0
+
+
+def snake_to_loop_video():
+    """snake-to-loop in MuJoCo, played at twice real time: the modules bend their own
+    joints, m1 docks its back to m8's front under IR guidance, FEATURE agrees on rolling.
+    (The ring lies flat, as the plan closes it with the yaw joints, and the rolling wave
+    of its pitch joints does not move it: docs/physics.md says why.)"""
+    import yaml
+    from PIL import Image
+
+    source = yaml.safe_load((ROOT / "scenarios" / "snake-to-loop.yaml").read_text())
+    source["until"] = 12.0  # the closing, the dock and the new agreement
+    source["expect"] = [dict(e, at=10.0) for e in source["expect"]]
+    stills = {2.5: "physics-snake-to-loop-closing.png", 6.0: "physics-snake-to-loop-closed.png"}
+    result = run_scenario(source, video=IMG / "snake-to-loop.gif", speed=2.0, stills=stills)
+    assert result.ok, "the snake did not close into a rolling loop"
+    for t, name in stills.items():
+        Image.fromarray(result.stills[t]).save(IMG / name)
 
 
 def physics_pictures():

@@ -167,6 +167,7 @@ def run_scenario(
     video: str | os.PathLike[str] | None = None,
     setup: Callable[[World], None] | None = None,
     stills: Iterable[float] = (),
+    speed: float = 1.0,
 ) -> Result:
     """Run a scenario (a path, a YAML string, a dict, or what load_scenario returned);
     returns its Result.
@@ -178,6 +179,7 @@ def run_scenario(
     (implies physics).
     setup: called as setup(world) before the run, to schedule more (world.schedule).
     stills: simulated times whose video frames are kept in result.stills (arrays).
+    speed: simulated seconds per second of video (1: real time; the caption says so).
     """
     loaded = source if isinstance(source, Loaded) else load_scenario(source)
     if physics is False:  # the simulator, whatever the file says
@@ -205,6 +207,7 @@ def run_scenario(
         recorder = VideoRecorder(
             cast("PhysicsWorld", world),  # a video implies physics
             video,
+            speed=speed,
             stills=stills,
             caption=_caption(log, loaded.rules),
         )
