@@ -35,7 +35,7 @@ from array import array
 from collections.abc import Callable, Collection, Iterator
 from typing import TYPE_CHECKING, Any, cast
 
-from ..core.joints import step_to_deg
+from ..core.joints import DEG_PER_STEP, STEP_STRAIGHT
 from ..core.ports import B
 from ..core.rng import derive_seed
 from ..kinematics.capture import dock_partner
@@ -51,6 +51,7 @@ if TYPE_CHECKING:
 
 COLLIDE_LIMIT = 64  # modules: bigger pieces are not checked for collisions (O(1) joints)
 CLOSE_LIMIT = 64  # modules: bigger starting loops are not closed by inverse kinematics
+_RAD_PER_STEP = math.radians(DEG_PER_STEP)  # core.joints.step_to_deg, in radians, inline
 IR_SALT = 0x1ED  # a body's own random numbers (infrared noise), from the scenario seed
 
 # close(mm, links, anchor, anchor pose) -> {module: (pitch, yaw) radians} or None
@@ -148,7 +149,7 @@ class KinematicBody:
             p.members |= q.members
             p.links.update(q.links)
         p.links[link] = None
-        p.poses = None
+        p.settle(COLLIDE_LIMIT)
 
     def detach(self, male: int, female: int) -> None:
         i, c, j = male >> 2, male & 3, female >> 2
@@ -158,7 +159,7 @@ class KinematicBody:
         side = reach(j, adj)
         if i in side:  # a loop's link: the piece holds together
             del p.links[link]
-            p.poses = None
+            p.settle(COLLIDE_LIMIT)
             return
         part, end = (reach(i, adj), i) if p.anchor in side else (side, j)
         # the part cut off is anchored at its end of the link, where it is just now
@@ -172,7 +173,8 @@ class KinematicBody:
         for m in part:
             self.piece[m] = q
         p.members -= part
-        p.poses = None
+        p.settle(COLLIDE_LIMIT)
+        q.settle(COLLIDE_LIMIT)
 
     def _back_via_tree(self, p: Piece, m: int) -> Transform:
         """Module m's back frame by forward kinematics along the tree path only."""
@@ -224,24 +226,27 @@ class KinematicBody:
     # -- joints --------------------------------------------------------------------------
     def joint(self, i: int, t: float, joint: int, step: int) -> bool:
         """Set the joint; False (and the joint unchanged) if the motion is refused."""
+        # The hot path of big robots: O(1), the kinematics left for when they are asked.
         k = 2 * i + joint
-        new = math.radians(step_to_deg(step))
-        old = self.angles[k]
+        new = (step - STEP_STRAIGHT) * _RAD_PER_STEP
+        angles = self.angles
+        old = angles[k]
         if new == old:
             return True
+        angles[k] = new
         p = self.piece[i]
-        self.angles[k] = new
+        if not p.checked:
+            p.poses = None
+            return True
         before = p.poses
         p.poses = None
-        if len(p.members) > COLLIDE_LIMIT or len(p.links) >= len(p.members):
-            return True
         hits = self._hits(p)
         if hits:
             after = p.poses
-            self.angles[k], p.poses = old, before
+            angles[k], p.poses = old, before
             if hits - self._hits(p):  # it drives a module into another: refused
                 return False
-            self.angles[k], p.poses = new, after
+            angles[k], p.poses = new, after
         return True
 
     def _hits(self, p: Piece) -> set[tuple[int, int]]:

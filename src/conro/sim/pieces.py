@@ -21,7 +21,7 @@ Link = tuple[int, int, int]  # (male module, male connector, female module): num
 
 
 class Piece:
-    __slots__ = ("members", "links", "anchor", "pose", "poses")
+    __slots__ = ("members", "links", "anchor", "pose", "poses", "checked")
 
     def __init__(self, anchor: int, pose: Transform | None) -> None:
         self.members: set[int] = {anchor}
@@ -31,6 +31,12 @@ class Piece:
         # kinematics.fk.Poses keyed by module number (fk takes any keys; its types say
         # names), while nothing has changed
         self.poses: Any = None
+        self.checked = True  # are its joint motions checked for collisions (settle())
+
+    def settle(self, limit: int) -> None:
+        """After its members or links changed: checked if it is small and has no loop."""
+        self.checked = len(self.members) <= limit and len(self.links) < len(self.members)
+        self.poses = None
 
     def adjacency(self, without: Link | None = None) -> dict[int, list[Link]]:
         """{module: its links}, in the order forward kinematics tries them."""
