@@ -60,7 +60,7 @@ def test_a_dock_succeeds_in_the_planners_ring_pose_and_fails_straight():
     assert world.peer[0] == 7 * 4 + F and dock_notes(world)[-1] == ("m1", (B, True))
 
 
-def test_a_dock_with_physics_finds_the_partner_by_the_same_rule():
+def test_a_dock_and_a_sense_with_physics_follow_the_same_rules():
     pytest.importorskip("mujoco")
     from conro.physics.world import PhysicsWorld
     from conro.sim.build import link_ports
@@ -70,7 +70,8 @@ def test_a_dock_with_physics_finds_the_partner_by_the_same_rule():
     links = [link_ports(x) for x in cfg.iter_links()]
     world = PhysicsWorld(cfg.modules, links, make_world("snake:1").p, model=MM)
     body = world.body
-    assert body.dock_partner(0, B) is None  # straight
+    body.ir = EXACT
+    assert body.dock_partner(0, B) is None and body.sense(0, B) is None  # straight
     body.external_joints = True  # the test drives the servos, not the controllers
     for name, (pitch, yaw) in poses.items():
         k = body.slot[world.index[name]]
@@ -78,6 +79,7 @@ def test_a_dock_with_physics_finds_the_partner_by_the_same_rule():
         body.target[2 * k + 1] = math.radians(step_to_deg(yaw))
     world.run(2.5)
     assert body.dock_partner(0, B) == (7, F)
+    assert body.sense(0, B)[0] > 200  # the same infrared model, from MuJoCo's poses
 
 
 def test_the_infrared_reading_grows_as_the_connectors_approach():
@@ -204,3 +206,16 @@ def test_joints_stay_cheap_on_a_big_snake():
     elapsed = time.perf_counter() - t
     assert elapsed < 0.5  # about 0.01 s measured: no kinematics per joint
     assert body.dock_partner(0, B) is None  # the kinematics, when asked
+
+
+def test_a_hand_moves_the_smaller_piece_the_female_side_on_a_tie():
+    world = make_world("snake:2")
+    body = world.body
+    schedule(world, 0.5, "detach", "m1.f-m2.b")
+    world.run(0.6)
+    command(world, "m1", YAW, deg_to_step(40), t=0.6)
+    m1_back = body.connector(0, B)[0]
+    schedule(world, 1.0, "attach", "m1.f-m2.b")
+    world.run(1.1)
+    assert (body.connector(0, B)[0] == m1_back).all()  # m1 stayed
+    assert math.dist(body.connector(0, F)[0], body.connector(1, B)[0]) < 1e-9  # m2 came

@@ -16,13 +16,16 @@ from those poses.
 * Collisions: in a piece of at most COLLIDE_LIMIT modules that has no loop, a joint
   motion whose end pose would put one of its modules' boxes into another's
   (kinematics.collide) is refused: the joint stays where it was, as a stalled servo
-  does.  Bigger pieces, and loops (whose tree layout is not where the modules are once
-  the joints move), are not checked.  Nor are two pieces against each other: with no
-  forces, one cannot push the other away as it would (a snake just cut would stall
-  against its other half), so they may overlap.
+  does (only the end pose is checked: the joint jumps there).  Bigger pieces, and loops
+  (whose tree layout is not where the modules are once the joints move), are not
+  checked.  Nor are two pieces against each other: with no forces, one cannot push the
+  other away as it would (a snake just cut would stall against its other half), so
+  they may overlap.
 * A hand (a scenario's attach, an added module's links) moves the smaller piece to
   where the link puts it, as the physics host's hand does; a dock between two pieces
   does the same (the connectors were within the capture distance: a small step).
+* A DOCK or a SENSE looks at every free connector of the world, as the physics host
+  does: O(modules), and the kinematics of every piece not cached.
 
 `mm` is the module's dimensions (kinematics.frames.Dimensions, e.g. a physics
 ModuleModel: the scenario runner passes it); without it, the default ModuleModel is
@@ -139,8 +142,9 @@ class KinematicBody:
         link = (i, c, j)
         p, q = self.piece[i], self.piece[j]
         if p is not q:
-            # the bigger piece stays where it is and takes the other in (union by size)
-            if (len(p.members), -p.anchor) < (len(q.members), -q.anchor):
+            # the bigger piece stays where it is and takes the other in (union by size);
+            # on a tie the male side's stays, as the physics host's hand moves the female's
+            if len(p.members) < len(q.members):
                 p, q = q, p
             if how == "start":  # nothing is placed yet: anchor at the lowest number
                 p.anchor = min(p.anchor, q.anchor)
