@@ -16,13 +16,16 @@ from those poses.
 * Collisions: in a piece of at most COLLIDE_LIMIT modules that has no loop, a joint
   motion whose end pose would put one of its modules' boxes into another's
   (kinematics.collide) is refused: the joint stays where it was, as a stalled servo
-  does.  Bigger pieces, and loops (whose tree layout is not where the modules are once
-  the joints move), are not checked.  Nor are two pieces against each other: with no
-  forces, one cannot push the other away as it would (a snake just cut would stall
-  against its other half), so they may overlap.
+  does (only the end pose is checked: the joint jumps there).  Bigger pieces, and loops
+  (whose tree layout is not where the modules are once the joints move), are not
+  checked.  Nor are two pieces against each other: with no forces, one cannot push the
+  other away as it would (a snake just cut would stall against its other half), so
+  they may overlap.
 * A hand (a scenario's attach, an added module's links) moves the smaller piece to
   where the link puts it, as the physics host's hand does; a dock between two pieces
   does the same (the connectors were within the capture distance: a small step).
+* A DOCK or a SENSE looks at every free connector of the world, as the physics host
+  does: O(modules), and the kinematics of every piece not cached.
 
 `mm` is the module's dimensions (kinematics.frames.Dimensions, e.g. a physics
 ModuleModel: the scenario runner passes it); without it, the default ModuleModel is
@@ -35,7 +38,7 @@ from array import array
 from collections.abc import Callable, Collection, Iterator
 from typing import TYPE_CHECKING, Any, cast
 
-from ..core.joints import step_to_deg
+from ..core.joints import DEG_PER_STEP, STEP_STRAIGHT
 from ..core.ports import B
 from ..core.rng import derive_seed
 from ..kinematics.capture import dock_partner
@@ -51,6 +54,7 @@ if TYPE_CHECKING:
 
 COLLIDE_LIMIT = 64  # modules: bigger pieces are not checked for collisions (O(1) joints)
 CLOSE_LIMIT = 64  # modules: bigger starting loops are not closed by inverse kinematics
+_RAD_PER_STEP = math.radians(DEG_PER_STEP)  # core.joints.step_to_deg, in radians, inline
 IR_SALT = 0x1ED  # a body's own random numbers (infrared noise), from the scenario seed
 
 # close(mm, links, anchor, anchor pose) -> {module: (pitch, yaw) radians} or None
@@ -138,8 +142,9 @@ class KinematicBody:
         link = (i, c, j)
         p, q = self.piece[i], self.piece[j]
         if p is not q:
-            # the bigger piece stays where it is and takes the other in (union by size)
-            if (len(p.members), -p.anchor) < (len(q.members), -q.anchor):
+            # the bigger piece stays where it is and takes the other in (union by size);
+            # on a tie the male side's stays, as the physics host's hand moves the female's
+            if len(p.members) < len(q.members):
                 p, q = q, p
             if how == "start":  # nothing is placed yet: anchor at the lowest number
                 p.anchor = min(p.anchor, q.anchor)
@@ -148,7 +153,7 @@ class KinematicBody:
             p.members |= q.members
             p.links.update(q.links)
         p.links[link] = None
-        p.poses = None
+        p.settle(COLLIDE_LIMIT)
 
     def detach(self, male: int, female: int) -> None:
         i, c, j = male >> 2, male & 3, female >> 2
@@ -158,7 +163,7 @@ class KinematicBody:
         side = reach(j, adj)
         if i in side:  # a loop's link: the piece holds together
             del p.links[link]
-            p.poses = None
+            p.settle(COLLIDE_LIMIT)
             return
         part, end = (reach(i, adj), i) if p.anchor in side else (side, j)
         # the part cut off is anchored at its end of the link, where it is just now
@@ -172,7 +177,8 @@ class KinematicBody:
         for m in part:
             self.piece[m] = q
         p.members -= part
-        p.poses = None
+        p.settle(COLLIDE_LIMIT)
+        q.settle(COLLIDE_LIMIT)
 
     def _back_via_tree(self, p: Piece, m: int) -> Transform:
         """Module m's back frame by forward kinematics along the tree path only."""
@@ -224,24 +230,27 @@ class KinematicBody:
     # -- joints --------------------------------------------------------------------------
     def joint(self, i: int, t: float, joint: int, step: int) -> bool:
         """Set the joint; False (and the joint unchanged) if the motion is refused."""
+        # The hot path of big robots: O(1), the kinematics left for when they are asked.
         k = 2 * i + joint
-        new = math.radians(step_to_deg(step))
-        old = self.angles[k]
+        new = (step - STEP_STRAIGHT) * _RAD_PER_STEP
+        angles = self.angles
+        old = angles[k]
         if new == old:
             return True
+        angles[k] = new
         p = self.piece[i]
-        self.angles[k] = new
+        if not p.checked:
+            p.poses = None
+            return True
         before = p.poses
         p.poses = None
-        if len(p.members) > COLLIDE_LIMIT or len(p.links) >= len(p.members):
-            return True
         hits = self._hits(p)
         if hits:
             after = p.poses
-            self.angles[k], p.poses = old, before
+            angles[k], p.poses = old, before
             if hits - self._hits(p):  # it drives a module into another: refused
                 return False
-            self.angles[k], p.poses = new, after
+            angles[k], p.poses = new, after
         return True
 
     def _hits(self, p: Piece) -> set[tuple[int, int]]:
