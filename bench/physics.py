@@ -23,11 +23,7 @@ from importlib import resources
 from rich.console import Console
 from rich.table import Table
 
-from conro.core.params import LinkParams
-from conro.model import configuration
-from conro.physics.model import DEFAULTS, PRESETS, ModuleModel
-from conro.plan.drive import planned_loop
-from conro.rules import default_rules
+from conro.physics.model import DEFAULTS, PRESETS
 from conro.scenario import run_scenario
 
 SETTLE = 10.0  # seconds before the gait is measured: negotiation, then the first cycle
@@ -109,19 +105,66 @@ def main():
         table.add_row(*row)
     console.print(table)
 
-    table = Table(title="a snake closes itself into a ring: connector gap before the dock")
+    table = Table(title="a snake closes itself into a ring: its own motion, m1's guided dock")
     table.add_column("modules", justify="right")
     for name in PRESETS:
         table.add_column(name, justify="right")
-    for n in (6, 7, 8):
+    for n in (6, 7, 8, 10):
         row = [str(n)]
-        robot, goal = configuration(f"snake:{n}"), configuration(f"loop:{n}")
         for name in PRESETS:
-            mm = ModuleModel.preset(name, timestep=args.timestep)
-            _, gap, docked = planned_loop(robot, goal, "m1", mm, LinkParams(), default_rules())
-            row.append(f"{100 * gap:.1f} cm, {'docked' if docked else 'no dock'}")
+            row.append(closes(n, dict(base, preset=name)))
         table.add_row(*row)
     console.print(table)
+
+    table = Table(title="servo torque: what the CONRO-like servos cannot do, and what can")
+    for col in ("closing", "N·m", "outcome"):
+        table.add_column(col)
+    for torque in (0.3, 0.5):
+        table.add_row(
+            "snake:10, yaw (flat)", f"{torque:g}", closes(10, dict(base, servo_torque=torque))
+        )
+    for torque in (0.3, 0.5, 0.8):
+        table.add_row(
+            "snake:8, pitch (standing)", f"{torque:g}", stands(8, dict(base, servo_torque=torque))
+        )
+    console.print(table)
+
+
+def stands(n, physics):
+    """A snake of n closing itself with its pitch joints (a ring standing on its side),
+    then `move`: the dock, and how far the ring rolls by t = 40 s."""
+    bend = 360.0 / n
+    poses = [{"path": ["f"] * k, "pose": {"pitch": bend, "yaw": 0}} for k in range(n)]
+    dock = {
+        "path": [],
+        "connector": "b",
+        "do": "dock",
+        "to": {"path": ["f"] * (n - 1), "connector": "f"},
+    }
+    plan = [{"together": poses, "over": 4.0}, dock]
+    task = {"module": "m1", "name": "reconfigure", "then": "move", "plan": plan}
+    sc = {"name": "standing", "robot": f"snake:{n}", "physics": physics, "until": 40.0,
+          "events": [{"at": 1.0, "task": task}]}  # fmt: skip
+    result = run_scenario(sc, trace=True)
+    if not any(r["ev"] == "plan_done" for r in result.world.obs.dicts()):
+        return "no dock"
+    (comp,) = result.to_dict()["epochs"][-1]["components"]
+    return f"docked; {comp['gait']} {comp['displacement_m']:.2f} m"
+
+
+def closes(n, physics):
+    """How a snake of n fares given `reconfigure` to loop:n (planned at load)."""
+    task = {"module": "m1", "name": "reconfigure", "to": f"loop:{n}", "then": "move"}
+    sc = {"name": "closing", "robot": f"snake:{n}", "physics": physics, "until": 25.0,
+          "events": [{"at": 1.0, "task": task}]}  # fmt: skip
+    trace = list(run_scenario(sc, trace=True).world.obs.dicts())
+    done = [r["t"] for r in trace if r["ev"] == "plan_done"]
+    readings = [r["arg"][1] for r in trace if r["ev"] == "sensed"]
+    seen = [x[0] for x in readings if x is not None]
+    latches = sum(1 for r in trace if r["ev"] == "dock")
+    if done:
+        return f"docked at {done[0]:.1f} s ({latches} latch{'es' if latches > 1 else ''})"
+    return "no dock: " + (f"sensed at most {max(seen)}/255" if seen else "nothing sensed")
 
 
 if __name__ == "__main__":

@@ -412,28 +412,31 @@ def test_the_default_caterpillar_makes_about_the_hardwares_30_cm_per_min():
     assert 20.0 <= only_component(run_scenario(sc))["speed_cm_per_min"] <= 45.0
 
 
+def closing(n, until=15.0, **physics):
+    """A snake of n given `reconfigure` to loop:n (planned at load) in physics."""
+    task = {"module": "m1", "name": "reconfigure", "to": f"loop:{n}", "then": "move"}
+    sc = scenario(f"snake:{n}", until=until, **physics)
+    sc["events"] = [{"at": 1.0, "task": task}]
+    return sc
+
+
 @pytest.mark.parametrize("n", [6, 8])
 def test_a_snake_drags_itself_into_a_ring_and_docks_its_tail(n):
-    from conro.physics.model import ModuleModel
-    from conro.plan.drive import planned_loop
-
-    robot, goal = configuration(f"snake:{n}"), configuration(f"loop:{n}")
-    mm = ModuleModel(**COARSE)
-    world, gap, docked = planned_loop(robot, goal, "m1", mm, LinkParams(), default_rules())
-    assert docked and gap < 0.025
-    world.run(world.t_phys + 2.0)
-    assert connector_gap(world, n - 1, 3, 0) < 0.002  # the weld pulled it home
-    assert world.warnings() == {}
+    # the modules' own motion (the planner's pose) and m1's guided dock, in MuJoCo
+    result = run_scenario(closing(n), trace=True)
+    evs = [r["ev"] for r in result.world.obs.dicts()]
+    assert evs.count("motion") == n and "plan_done" in evs
+    last = result.to_dict()["epochs"][-1]
+    assert last["links"] == configuration(f"loop:{n}").links
+    assert connector_gap(result.world, n - 1, 3, 0) < 0.002  # the weld pulled it home
+    assert result.world.warnings() == {}
 
 
 def test_the_fast_preset_cannot_drag_an_eight_module_snake_into_a_ring():
-    from conro.physics.model import ModuleModel
-    from conro.plan.drive import planned_loop
-
-    robot, goal = configuration("snake:8"), configuration("loop:8")
-    fast = ModuleModel.preset("fast", **COARSE)
-    _, gap, docked = planned_loop(robot, goal, "m1", fast, LinkParams(), default_rules())
-    assert not docked and gap > 0.1
+    result = run_scenario(closing(8, until=25.0, preset="fast"), trace=True)
+    evs = [r["ev"] for r in result.world.obs.dicts()]
+    assert "plan_failed" in evs and "plan_done" not in evs
+    assert len(result.to_dict()["epochs"]) == 1  # no link was ever made
 
 
 def test_a_ring_of_eight_stands_on_its_side_and_rolls():
