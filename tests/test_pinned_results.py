@@ -30,16 +30,7 @@ def digests(name):
     }
 
 
-# snake-to-t's plan relied on the simulator docking where `to:` said (no more: the
-# capture rule decides), so its bytes changed; the pins stay until guided docking lands.
-GUIDANCE = pytest.mark.xfail(
-    reason="docks need guidance: the core's guided docking is being built", strict=False
-)
-
-
-@pytest.mark.parametrize(
-    "name", [pytest.param(n, marks=GUIDANCE) if n == "snake-to-t" else n for n in SCENARIOS]
-)
+@pytest.mark.parametrize("name", SCENARIOS)
 def test_the_paper_scenarios_give_the_pinned_bytes(name):
     got = digests(name)
     if os.environ.get("CONRO_UPDATE_PINS"):

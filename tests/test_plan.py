@@ -134,11 +134,6 @@ def scenario(task, robot="snake:8", until=20.0, **more):
     }
 
 
-@pytest.mark.xfail(
-    reason="docks need guidance: the core's guided docking is being built (the simulator"
-    " no longer docks by the plan's `to:`, and the core does not carry Motion steps yet)",
-    strict=False,
-)
 def test_a_goal_in_a_scenario_is_planned_at_load_and_run():
     sc = scenario({"module": "m1", "name": "reconfigure", "to": "loop:8", "then": "move"})
     loaded = load_scenario(sc)

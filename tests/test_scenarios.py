@@ -12,17 +12,12 @@ from conro.scenario import ScenarioError, run_scenario
 
 SCENARIOS = Path(__file__).resolve().parent.parent / "scenarios"
 PAPER = sorted(p.name for p in SCENARIOS.glob("*.yaml"))
-# snake-to-t's hand-written plan docks where its `to:` says: the simulator used to grant
-# that by fiat, and now docks by the capture rule, which the plan's bare DOCKs miss.
-GUIDANCE = pytest.mark.xfail(
-    reason="docks need guidance: the core's guided docking is being built", strict=False
-)
-PAPER_CASES = [pytest.param(n, marks=GUIDANCE) if n == "snake-to-t.yaml" else n for n in PAPER]
+PAPER_CASES = PAPER
 
 
 def test_every_experiment_of_the_paper_ships():
-    # snake-to-t (reconfiguration) is not there yet
     for name in (
+        "snake-to-t",
         "quadruped-split",
         "snake-lengths",
         "snake-cut",
@@ -73,7 +68,6 @@ def test_each_epoch_lists_its_links_sorted_male_end_first():
     assert [e["links"] for e in epochs] == [whole, [x for x in whole if x != "s1.f-s2.b"], whole]
 
 
-@GUIDANCE
 def test_snake_to_t_reconfigures_itself_then_strokes():
     result = run_scenario(SCENARIOS / "snake-to-t.yaml")
     notes = [
@@ -81,35 +75,66 @@ def test_snake_to_t_reconfigures_itself_then_strokes():
         for r in result.world.obs.dicts()
         if r["ev"] in ("undock", "dock", "plan_done", "plan_failed")
     ]
+    # two loops closed by the modules' own joints and guided docks, each opened again
     assert notes == [
-        ("m4", "undock"),
-        ("m4", "dock"),
-        ("m4", "dock"),
-        ("m4", "plan_done"),
+        ("m7", "dock"),
+        ("m2", "undock"),
+        ("m2", "dock"),
         ("m3", "undock"),
+        ("m4", "plan_done"),
     ]
     # every step is a topology change: the epochs follow them
     assert len(result.epochs) == 5
     last = result.epochs[-1]["components"]
     assert [c["gait"] for c in last] == ["butterfly"] and last[0]["task"] == "move"
     assert result.to_dict()["epochs"][-1]["links"] == [
-        "m1.f-m2.b",
-        "m2.f-m3.b",
-        "m4.l-m1.b",
-        "m4.r-m5.b",
+        "m3.f-m4.b",
+        "m4.f-m5.b",
         "m5.f-m6.b",
         "m6.f-m7.b",
+        "m7.l-m1.b",
+        "m7.r-m2.b",
     ]
 
 
-def test_snake_to_t_docks_by_the_capture_rule_not_by_its_to():
-    # The plan's first DOCK (m4.r to m5.b) has nothing in reach straight after the
-    # undock: it fails in the simulator as in physics, and the plan with it.
-    result = run_scenario(SCENARIOS / "snake-to-t.yaml")
+def test_a_plan_that_only_worked_by_fiat_fails_by_the_capture_rule():
+    # snake-to-t's old plan: its docks name partners by `to:` that no motion brings near.
+    # m4.r has nothing in reach straight after the undock: no host grants it any more.
+    old = [
+        {"path": [], "connector": "f", "do": "undock"},
+        {"path": [], "connector": "r", "do": "dock", "to": {"path": ["f"], "connector": "b"}},
+        {"path": [], "connector": "l", "do": "dock", "to": {"path": ["b"] * 3, "connector": "b"}},
+        {"path": ["b"], "connector": "f", "do": "undock"},
+    ]  # fmt: skip
+    task = {"module": "m4", "name": "reconfigure", "then": "move", "plan": old}
+    source = {"name": "fiat", "robot": "snake:7", "until": 25.0,
+              "events": [{"at": 1.0, "task": task}]}  # fmt: skip
+    result = run_scenario(source)
     evs = [(r["ev"], r.get("c"), r.get("ok")) for r in result.world.obs.dicts()]
     docks = [e for e in evs if e[0] in ("undock", "dock", "plan_failed")]
     assert docks[0] == ("undock", "f", True) and docks[-1] == ("plan_failed", None, None)
     assert set(docks[1:-1]) == {("dock", "r", False)}  # guidance tries, and nothing catches
+
+
+@pytest.mark.parametrize("physics", [False, True], ids=["sim", "physics"])
+@pytest.mark.parametrize("name, goal, gait", [
+    ("snake-to-t", None, "butterfly"),
+    ("snake-to-loop", "loop:8", "rolling"),
+])  # fmt: skip
+def test_planned_reconfigurations_reach_their_goal_in_both_hosts(name, goal, gait, physics):
+    from conro.model import configuration
+    from conro.scenario import load_scenario
+
+    loaded = load_scenario(SCENARIOS / f"{name}.yaml")
+    to = loaded.model.events[0].task.to
+    want = configuration(goal if goal else to.model_dump()).links
+    result = run_scenario(loaded, physics=physics)
+    last = result.to_dict()["epochs"][-1]
+    assert sorted(last["links"]) == sorted(want)
+    (comp,) = last["components"]
+    assert comp["gait"] == gait and comp["task"] == "move"
+    evs = [r["ev"] for r in result.world.obs.dicts()]
+    assert "plan_done" in evs and "plan_failed" not in evs and "blocked" not in evs
 
 
 def test_a_dock_with_nothing_in_reach_fails_and_the_plan_ends():
