@@ -25,16 +25,16 @@ from rich.table import Table
 from conro.model import configuration
 from conro.scenario import run_scenario
 
-T7 = {
+T7 = {  # scenarios/snake-to-t.yaml's T: m7 with the legs m1 and m2, the tail m3-m6
     "modules": [f"m{i}" for i in range(1, 8)],
-    "links": ["m1.f-m2.b", "m2.f-m3.b", "m4.l-m1.b", "m4.r-m5.b", "m5.f-m6.b", "m6.f-m7.b"],
+    "links": ["m3.f-m4.b", "m4.f-m5.b", "m5.f-m6.b", "m6.f-m7.b", "m7.l-m1.b", "m7.r-m2.b"],
 }
 # name: (robot, goal, origin, the goal's gait, until)
 CASES = {
     "loop8": ("snake:8", "loop:8", "m1", "rolling", 40.0),
     "loop10": ("snake:10", "loop:10", "m1", "rolling", 40.0),
     "open8": ("loop:8", "snake:8", "m1", "caterpillar", 25.0),
-    "t7": ("snake:7", T7, "m4", "butterfly", 60.0),
+    "t7": ("snake:7", T7, "m4", "butterfly", 40.0),
 }
 TASK_AT = 1.0
 
@@ -102,7 +102,7 @@ def main():
         table.add_column(col, justify="left" if col in ("case", "host") else "right")
     for case in args.cases.split(","):
         robot, goal, *_ = CASES[case]
-        label = f"{robot} → {goal if isinstance(goal, str) else 'T (arms on m4.l, m4.r)'}"
+        label = f"{robot} → {goal if isinstance(goal, str) else 'T (m7, legs m1, m2)'}"
         for host in args.hosts.split(","):
             runs = [one(case, s, host == "physics", args.jitter) for s in range(args.seeds)]
             good = [r for r in runs if r["ok"]]

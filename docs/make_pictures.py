@@ -53,42 +53,47 @@ def main():
         page.screenshot(path=IMG / "report.png")
         browser.close()
     physics_pictures()
-    snake_to_loop_video()
+    reconfiguration_videos()
     return 0
 
 
-def snake_to_loop_video():
-    """snake-to-loop in MuJoCo, played at twice real time: the modules bend their own
-    joints, m1 docks its back to m8's front under IR guidance, FEATURE agrees on rolling.
-    (The ring lies flat, as the plan closes it with the yaw joints, and the rolling wave
-    of its pitch joints does not move it: docs/physics.md says why.)"""
+# (scenario, seconds shown, {simulated time: still}): the reconfigurations in MuJoCo,
+# played at twice real time
+VIDEOS = [
+    (
+        "snake-to-t",
+        24.0,
+        {
+            4.4: "physics-snake-to-t-first-loop.png",
+            12.4: "physics-snake-to-t-second-loop.png",
+            22.0: "physics-snake-to-t-butterfly.png",
+        },
+    ),
+    (
+        "snake-to-loop",
+        12.0,
+        {2.5: "physics-snake-to-loop-closing.png", 6.0: "physics-snake-to-loop-closed.png"},
+    ),
+]
+
+
+def reconfiguration_videos():
+    """Each reconfiguration in MuJoCo: the modules bend their own joints and dock under
+    IR guidance; FEATURE agrees on the new shape's gait.  (snake-to-loop's ring lies flat,
+    as the plan closes it with the yaw joints, and the rolling wave of its pitch joints
+    does not move it: docs/physics.md says why.)"""
     import yaml
     from PIL import Image
 
-    source = yaml.safe_load((ROOT / "scenarios" / "snake-to-loop.yaml").read_text())
-    source["until"] = 12.0  # the closing, the dock and the new agreement
-    source["expect"] = [dict(e, at=10.0) for e in source["expect"]]
-    stills = {2.5: "physics-snake-to-loop-closing.png", 6.0: "physics-snake-to-loop-closed.png"}
-    result = run_scenario(source, video=IMG / "snake-to-loop.gif", speed=2.0, stills=stills)
-    assert result.ok, "the snake did not close into a rolling loop"
-    for t, name in stills.items():
-        Image.fromarray(result.stills[t]).save(IMG / name)
-
-
-def physics_pictures():
-    """The still after the cut and the paths, from the demo's own physics run."""
-    import shutil
-
-    from rich.console import Console
-
-    from conro.cli.demo import physics
-
-    with tempfile.TemporaryDirectory() as tmp:
-        result, video, written = physics(Path(tmp), Console(quiet=True))
-        if "frame.png" in written:
-            shutil.copy(Path(tmp) / "frame.png", IMG / "physics-quadruped-split.png")
-        shutil.copy(Path(tmp) / "paths.png", IMG / "physics-paths.png")
-
+    for name, seconds, stills in VIDEOS:
+        source = yaml.safe_load((ROOT / "scenarios" / f"{name}.yaml").read_text())
+        source["until"] = seconds
+        source["expect"] = [dict(e, at=seconds - 2.0) for e in source["expect"]]
+        video = IMG / f"{name}.gif"
+        result = run_scenario(source, video=video, speed=2.0, stills=stills)
+        assert result.ok, f"{name} did not reach its goal's gait in MuJoCo"
+        for t, picture in stills.items():
+            Image.fromarray(result.stills[t]).save(IMG / picture)
 
 if __name__ == "__main__":
     sys.exit(main())
