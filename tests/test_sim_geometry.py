@@ -18,6 +18,7 @@ from conro.model import configuration
 from conro.physics.model import ModuleModel
 from conro.plan import plan
 from conro.plan.steps import Dock, Motion
+from conro.sim import pieces
 from conro.sim.build import make_world, schedule
 from conro.sim.kinematic import COLLIDE_LIMIT, KinematicBody
 
@@ -164,7 +165,7 @@ def test_a_starting_loop_is_closed_when_the_runner_gives_the_closer():
         cfg.modules, links, make_world("snake:1").p, body=KinematicBody(MM, close=loop_closer)
     )
     body = world.body
-    ((a, c, b),) = [(a, c, b) for a, c, b in body.piece[0].links if a == 7 or b == 0]
+    ((a, c, b),) = [(a, c, b) for a, c, b in pieces.links(range(8), world.peer) if a == 7]
     here, there = body.connector(a, c), body.connector(b, B)
     assert math.dist(here[0], there[0]) < 1e-3
 

@@ -46,7 +46,7 @@ from ..kinematics.collide import collisions
 from ..kinematics.fk import Poses, forward
 from ..kinematics.frames import ConnectorPose, Dimensions, Transform, flat_pose
 from ..kinematics.infrared import Infrared, sense
-from .pieces import Link, Piece, reach
+from .pieces import Link, Piece, adjacency, links, reach, tree_path
 
 if TYPE_CHECKING:
     from .body import How
@@ -126,8 +126,9 @@ class KinematicBody:
             if id(p) in seen:
                 continue
             seen.add(id(p))
-            if len(p.links) >= len(p.members) and len(p.members) <= CLOSE_LIMIT:
-                q = self.close(self.mm, list(p.links), p.anchor, self._anchor_pose(p))
+            if p.nlinks >= len(p.members) and len(p.members) <= CLOSE_LIMIT:
+                own = links(p.members, self.world.peer)
+                q = self.close(self.mm, own, p.anchor, self._anchor_pose(p))
                 for m, (pitch, yaw) in (q or {}).items():
                     self.angles[2 * m] = pitch
                     self.angles[2 * m + 1] = yaw
@@ -138,9 +139,7 @@ class KinematicBody:
         self.piece.append(Piece(i, None))
 
     def attach(self, male: int, female: int, how: "How") -> None:
-        i, c, j = male >> 2, male & 3, female >> 2
-        link = (i, c, j)
-        p, q = self.piece[i], self.piece[j]
+        p, q = self.piece[male >> 2], self.piece[female >> 2]
         if p is not q:
             # the bigger piece stays where it is and takes the other in (union by size);
             # on a tie the male side's stays, as the physics host's hand moves the female's
@@ -150,39 +149,43 @@ class KinematicBody:
                 p.anchor = min(p.anchor, q.anchor)
             for m in q.members:
                 self.piece[m] = p
-            p.members |= q.members
-            p.links.update(q.links)
-        p.links[link] = None
+            p.members += q.members
+            p.nlinks += q.nlinks
+        p.nlinks += 1
         p.settle(COLLIDE_LIMIT)
 
     def detach(self, male: int, female: int) -> None:
+        """(Called while the world's peer table still holds the link.)"""
         i, c, j = male >> 2, male & 3, female >> 2
-        link = (i, c, j)
+        cut = (i, c, j)
         p = self.piece[i]
-        adj = p.adjacency(without=link)
+        p.nlinks -= 1
+        held = links(p.members, self.world.peer)
+        rest = [x for x in held if x != cut]
+        adj = adjacency(rest)
         side = reach(j, adj)
         if i in side:  # a loop's link: the piece holds together
-            del p.links[link]
             p.settle(COLLIDE_LIMIT)
             return
         part, end = (reach(i, adj), i) if p.anchor in side else (side, j)
         # the part cut off is anchored at its end of the link, where it is just now
-        pose = p.poses.back[end] if p.poses is not None else self._back_via_tree(p, end)
-        del p.links[link]
+        if p.poses is not None:
+            pose = p.poses.back[end]
+        else:
+            pose = self._back_via_tree(p, held, end)
         q = Piece(end, pose)
-        q.members = part
-        q.links = {x: None for x in p.links if x[0] in part}
-        for x in q.links:
-            del p.links[x]
+        q.members = sorted(part)
+        q.nlinks = sum(1 for x in rest if x[0] in part)
         for m in part:
             self.piece[m] = q
-        p.members -= part
+        p.members = [m for m in p.members if m not in part]
+        p.nlinks -= q.nlinks
         p.settle(COLLIDE_LIMIT)
         q.settle(COLLIDE_LIMIT)
 
-    def _back_via_tree(self, p: Piece, m: int) -> Transform:
+    def _back_via_tree(self, p: Piece, held: list[Link], m: int) -> Transform:
         """Module m's back frame by forward kinematics along the tree path only."""
-        path = p.tree_path(m)
+        path = tree_path(p.anchor, held, m)
         mods = {p.anchor} | {x for a, _, b in path for x in (a, b)}
         poses = _forward(self.mm, path, self._angles(mods), {p.anchor: self._anchor_pose(p)})
         return poses.back[cast(Any, m)]
@@ -210,7 +213,8 @@ class KinematicBody:
     def _poses(self, p: Piece) -> Any:
         if p.poses is None:
             roots = {p.anchor: self._anchor_pose(p)}
-            p.poses = _forward(self.mm, list(p.links), self._angles(p.members), roots)
+            own = links(p.members, self.world.peer)
+            p.poses = _forward(self.mm, own, self._angles(p.members), roots)
         return p.poses
 
     def connector(self, i: int, c: int) -> ConnectorPose:
