@@ -7,7 +7,7 @@ also a random start pose, every module's joints bent up to `--jitter` degrees of
 planned angle: servo zeros off, as in hand-built modules) it prints: success (the last
 epoch's links are the goal's and its component runs the goal's gait), simulated seconds
 from the task to the new gait's agreement, negotiation/plan messages, and in physics the
-real-time factor during the reconfiguration.
+real-time factor during the reconfiguration (from the task to the plan's end).
 
 Targets (issue 10): >= 95 % success in physics; >= 10x real time during reconfiguration
 for 10 modules; the planner answers in <= 2 s for 10 modules (bench/plan.py).
@@ -60,9 +60,14 @@ def one(case, seed, physics, jitter):
         def setup(world):
             servo_zero_errors(world, seed, jitter)
 
-    t0 = time.perf_counter()
-    result = run_scenario(scenario(case, seed), physics=physics, setup=setup)
-    wall = time.perf_counter() - t0
+    marks = [(0.0, time.perf_counter())]  # (simulated time, wall clock) as the run goes
+
+    def progress(t, until):
+        marks.append((t, time.perf_counter()))
+
+    result = run_scenario(scenario(case, seed), physics=physics, setup=setup, progress=progress)
+    wall = marks[-1][1] - marks[0][1]
+    done = [r["t"] for r in result.world.obs.dicts() if r["ev"] in ("plan_done", "plan_failed")]
     d = result.to_dict()
     last = d["epochs"][-1]
     want = configuration(goal).links
@@ -84,9 +89,17 @@ def one(case, seed, physics, jitter):
         "ok": ok,
         "time": None if agreed is None else agreed - TASK_AT,
         "messages": d["messages"]["total"],
-        "rtf": until / wall,
+        "rtf": window_rtf(marks, TASK_AT, done[0] if done else until),
         "wall": wall,
     }
+
+
+def window_rtf(marks, start, end):
+    """Simulated seconds per wall second between simulated times start and end (the
+    reconfiguration), from the run's progress marks (1/200 of the run apart)."""
+    first = max((m for m in marks if m[0] <= start), default=marks[0])
+    last = min((m for m in marks if m[0] >= end), default=marks[-1])
+    return (last[0] - first[0]) / max(last[1] - first[1], 1e-9)
 
 
 def main():
@@ -96,7 +109,7 @@ def main():
     ap.add_argument("--cases", default=",".join(CASES))
     ap.add_argument("--jitter", type=float, default=3.0, help="degrees of start-pose noise")
     args = ap.parse_args()
-    console = Console()
+    console = Console(width=130)
     table = Table(title=f"self-reconfiguration, {args.seeds} seeds (one core of this machine)")
     for col in ("case", "host", "success", "to new gait (s)", "messages", "real time ×"):
         table.add_column(col, justify="left" if col in ("case", "host") else "right")
@@ -121,7 +134,7 @@ def main():
     console.print(table)
     console.print(
         "targets: >= 95 % success in physics; >= 10x real time during reconfiguration for 10 "
-        "modules (whole runs here, reconfiguration and gait)"
+        "modules (real time x: median over the seeds, from the task to the plan's end)"
     )
 
 
