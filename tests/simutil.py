@@ -38,3 +38,22 @@ def change_and_watch(robot, what, arg, settle=3.0, after=2.0 * P + 0.01, **kw):
         if t >= t0 and name not in detections:
             detections[name] = t - t0
     return world, expected, detections
+
+
+def fiat_snake_to_t(until=25.0):
+    """snake-to-t as it was before the hosts had geometry: a plan whose docks name their
+    partners by `to:` and that no motion brings near (m4.r has nothing in reach right
+    after the undock).  It only ever worked by fiat: now it must fail in every host."""
+    plan = [
+        {"path": [], "connector": "f", "do": "undock"},
+        {"path": [], "connector": "r", "do": "dock", "to": {"path": ["f"], "connector": "b"}},
+        {"path": [], "connector": "l", "do": "dock", "to": {"path": ["b"] * 3, "connector": "b"}},
+        {"path": ["b"], "connector": "f", "do": "undock"},
+    ]
+    task = {"module": "m4", "name": "reconfigure", "then": "move", "plan": plan}
+    return {
+        "name": "fiat",
+        "robot": "snake:7",
+        "until": until,
+        "events": [{"at": 1.0, "task": task}],
+    }

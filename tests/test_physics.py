@@ -320,11 +320,13 @@ def test_paper_experiments_hold_with_physics(name):
 
 
 def test_a_plan_whose_docks_are_out_of_reach_fails_cleanly_with_physics():
-    # snake-to-t's plan names docks by `to:`, which no host grants any more; in physics
+    # snake-to-t's old plan names docks by `to:`, which no host grants any more; in physics
     # nothing moves the connectors into the capture range, so the docks fail, the plan
     # reports it, and m4's piece goes on with `move` as it is (the piece that the first
     # undock cut off was never given a task, so it waits).
-    result = run_scenario(SCENARIOS / "snake-to-t.yaml", physics=True)
+    from simutil import fiat_snake_to_t
+
+    result = run_scenario(dict(fiat_snake_to_t(), physics=COARSE), physics=True)
     notes = [r[2] for r in result.world.obs.records]
     assert "plan_failed" in notes and "plan_done" not in notes
     comps = result.to_dict()["epochs"][-1]["components"]

@@ -117,7 +117,7 @@ def test_report_of_a_plan_tells_its_steps(browser, tmp_path):
     assert main(["run", "snake-to-t", "--report", str(out)]) == 0
     page, errors, _ = _open(browser, out)
     try:
-        assert "m4 was given a plan of 4 steps" in page.locator("#plans").inner_text()
+        assert "m4 was given a plan of 6 steps" in page.locator("#plans").inner_text()
         _scrub(page, 30.0)
         assert page.locator("#replay polygon").count() == 7
         page.screenshot(path=tmp_path / "t.png", full_page=True)

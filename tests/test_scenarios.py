@@ -98,17 +98,9 @@ def test_snake_to_t_reconfigures_itself_then_strokes():
 
 
 def test_a_plan_that_only_worked_by_fiat_fails_by_the_capture_rule():
-    # snake-to-t's old plan: its docks name partners by `to:` that no motion brings near.
-    # m4.r has nothing in reach straight after the undock: no host grants it any more.
-    old = [
-        {"path": [], "connector": "f", "do": "undock"},
-        {"path": [], "connector": "r", "do": "dock", "to": {"path": ["f"], "connector": "b"}},
-        {"path": [], "connector": "l", "do": "dock", "to": {"path": ["b"] * 3, "connector": "b"}},
-        {"path": ["b"], "connector": "f", "do": "undock"},
-    ]  # fmt: skip
-    task = {"module": "m4", "name": "reconfigure", "then": "move", "plan": old}
-    source = {"name": "fiat", "robot": "snake:7", "until": 25.0,
-              "events": [{"at": 1.0, "task": task}]}  # fmt: skip
+    from simutil import fiat_snake_to_t
+
+    source = fiat_snake_to_t()
     result = run_scenario(source)
     evs = [(r["ev"], r.get("c"), r.get("ok")) for r in result.world.obs.dicts()]
     docks = [e for e in evs if e[0] in ("undock", "dock", "plan_failed")]
