@@ -16,7 +16,12 @@ T7 = {
     "modules": [f"m{i}" for i in range(1, 8)],
     "links": ["m1.f-m2.b", "m2.f-m3.b", "m4.l-m1.b", "m4.r-m5.b", "m5.f-m6.b", "m6.f-m7.b"],
 }
+T7_JOINTS = {  # scenarios/snake-to-t.yaml's T, which joints alone reach
+    "modules": [f"m{i}" for i in range(1, 8)],
+    "links": ["m3.f-m4.b", "m4.f-m5.b", "m5.f-m6.b", "m6.f-m7.b", "m7.l-m1.b", "m7.r-m2.b"],
+}
 CASES = [
+    ("snake:7", "T (m7, legs m1, m2)", T7_JOINTS, "m4"),
     ("snake:7", "T (arms of 3 on m4.l, m4.r)", T7, "m4"),
     ("snake:6", "loop:6", "loop:6", "m1"),
     ("snake:7", "loop:7", "loop:7", "m1"),
