@@ -57,6 +57,21 @@ def main():
     return 0
 
 
+def physics_pictures():
+    """The still after the cut and the paths, from the demo's own physics run."""
+    import shutil
+
+    from rich.console import Console
+
+    from conro.cli.demo import physics
+
+    with tempfile.TemporaryDirectory() as tmp:
+        result, video, written = physics(Path(tmp), Console(quiet=True))
+        if "frame.png" in written:
+            shutil.copy(Path(tmp) / "frame.png", IMG / "physics-quadruped-split.png")
+        shutil.copy(Path(tmp) / "paths.png", IMG / "physics-paths.png")
+
+
 # (scenario, seconds shown, {simulated time: still}): the reconfigurations in MuJoCo,
 # played at twice real time
 VIDEOS = [
@@ -94,6 +109,7 @@ def reconfiguration_videos():
         assert result.ok, f"{name} did not reach its goal's gait in MuJoCo"
         for t, picture in stills.items():
             Image.fromarray(result.stills[t]).save(IMG / picture)
+
 
 if __name__ == "__main__":
     sys.exit(main())
