@@ -137,7 +137,7 @@ def test_a_together_step_starts_every_module_at_once_and_waits_for_every_outcome
     # a relay passes the far pose on and its wait gives the same start in its own clock
     relay = Plan(Ctl())
     step, pitch, yaw, over, ahead, back, _ = decode_move(sent[1][2])
-    relay.on_move(0.12, B, step, pitch, yaw, over, ahead, back, 0.18)
+    relay.on_move(0.12, B, step, pitch, yaw, over, ahead, back, 0.18, [])
     assert relay.start == pytest.approx(0.3)
     ((c, kind, payload),) = relay.ctl.sent
     assert (c, kind) == (F, K_MOVE) and decode_move(payload)[4] == (0, 0)
@@ -153,8 +153,7 @@ def test_a_moved_module_reports_when_its_ramp_is_over():
     actor = Plan(Ctl())
     out = []
     msg = encode_move(0, 137, 127, 1.0, (0, 0), (0, 0))
-    actor.on_move(0.0, B, *decode_move(msg)[:-1], 0.5)
-    out = actor.ctl._out
+    actor.on_move(0.0, B, *decode_move(msg)[:-1], 0.5, out)
     moves = run_ramp(actor.ramp, 0.0, out)
     assert moves[-1][0] == pytest.approx(1.5) and actor.ctl.pitch == 137
     ((c, kind, payload),) = actor.ctl.sent

@@ -353,7 +353,7 @@ class Controller:
         elif kind == K_MOVE:
             m = decode_move(payload)
             if m is not None:
-                self._plan().on_move(now, c, *m)
+                self._plan().on_move(now, c, *m, out)
                 return
         elif kind == K_PLAN_DONE:
             m = decode_done(payload)

@@ -52,6 +52,7 @@ EVENT_NAMES = ("begin", "outcome", "deadline")
 TRANSITIONS = (
     # state     event     guard (in words)                         action        next
     (NO_PLAN,  BEGIN,    "",                                      "next_step",  (STEP_OUT,)),
+    (STEP_OUT, OUTCOME,  "ok, and outcomes of the step still out", "nothing",   (STEP_OUT,)),
     (STEP_OUT, OUTCOME,  "ok, and steps remain",                  "next_step",  (STEP_OUT,)),
     (STEP_OUT, OUTCOME,  "ok, the last step: plan_done",           "hand_over",  (NO_PLAN,)),
     (STEP_OUT, OUTCOME,  "failed: plan_failed",                    "hand_over",  (NO_PLAN,)),
@@ -205,8 +206,7 @@ class Plan:
             self.start = now + 2 * (far + 1) * self.ctl.hop_time(MOVE_SIZE)
             self.awaiting = len(poses)
             for path, pitch, yaw in poses:
-                msg = encode_move(self.index, pitch, yaw, over, pack_hops(path), (0, 0))
-                self._arrive_move(now, msg, out)
+                self._arrive_move(now, self.index, pitch, yaw, over, pack_hops(path), (0, 0), out)
             return
         path, connector, do = step
         self.awaiting = 1
@@ -256,16 +256,13 @@ class Plan:
             self._reply(now, acting[0], ok, acting[2], out)
 
     # -- joint motions -----------------------------------------------------------------
-    def on_move(self, now, c, step, pitch, yaw, over, ahead, back, wait):
+    def on_move(self, now, c, step, pitch, yaw, over, ahead, back, wait, out):
         """A motion's pose arrived on c (its start `wait` seconds from now)."""
-        out = self.ctl._out
         self.start = now + wait
-        back = push_hop(back[0], back[1], c)
-        msg = encode_move(step, pitch, yaw, over, ahead, back)
-        self._arrive_move(now, msg, out)
+        self._arrive_move(now, step, pitch, yaw, over, ahead, push_hop(back[0], back[1], c), out)
 
-    def _arrive_move(self, now, msg, out):
-        step, pitch, yaw, over, ahead, back, _ = decode_move(msg)
+    def _arrive_move(self, now, step, pitch, yaw, over, ahead, back, out):
+        """Pass a pose on along its path, or move to it here (from self.start)."""
         if ahead[0] > 0:  # pass it on; link_stamp writes the wait as it leaves
             hop, n, v = pop_hop(ahead[0], ahead[1])
             self.ctl.send_message(
