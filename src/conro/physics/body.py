@@ -83,6 +83,9 @@ class MujocoBody:
         # benchmark draws calibration errors (physics/perturb.py) that guidance must absorb.
         self.zero_error = np.zeros(m.nu)
         self._speed = math.radians(mm.servo_speed) * mm.control_period
+        self._diff = np.zeros(m.nu)  # the rate limiter's work array (run)
+        # the unstable warnings' counters, live views of d.warning (run reads them)
+        self._unstable = [self.d.warning[w] for w in _UNSTABLE]
         self.motion_log = Motion(self)
         self.ir = Infrared()  # the docking receivers' model (kinematics.infrared)
         self._stand_rings()
@@ -228,35 +231,55 @@ class MujocoBody:
 
         Events are handled in whole control periods, right after the physics reaches the
         period's end, so that the result does not depend on how a run is split into
-        calls (events of a period are never handled before the physics has got there)."""
+        calls (events of a period are never handled before the physics has got there).
+
+        One control period is written out in the loop (it runs 125 times a simulated
+        second): with a method call for each part and new arrays for the servos, what
+        it did besides mj_step was about 15 % of a walking snake:10's time, now 7 %
+        (bench/physics.py).  What can change between periods (targets, welds, hooks,
+        the servos' gains) is read every period."""
         n = 0
-        period = self.mm.control_period
+        mm = self.mm
+        period = mm.control_period
+        m, d = self.m, self.d
+        ctrl, diff, speed = d.ctrl, self._diff, self._speed
+        substeps = mm.substeps
+        step = mujoco.mj_step
+        subtract, maximum, minimum = np.subtract, np.maximum, np.minimum
+        motion = self.motion_log
+        unstable = self._unstable
         while self.steps * period < until - 1e-9:
-            self._period()
-            self._check()
-            n += events(self.t_phys)
+            # the servos turn towards their targets at most at their top speed (as
+            # ctrl += clip(target - ctrl, -speed, speed), without a new array)
+            subtract(self.target, ctrl, out=diff)
+            maximum(diff, -speed, out=diff)
+            minimum(diff, speed, out=diff)
+            ctrl += diff
+            if self.ramps:
+                self._stiffen()
+            step(m, d, substeps)
+            self.steps += 1
+            t = self.t_phys = self.steps * period  # a whole number of timesteps
+            motion.tick(t)
+            if self.on_step:
+                world = cast("PhysicsWorld", self.world)
+                for hook in self.on_step:
+                    hook(world)
+            if unstable[0].number or unstable[1].number or unstable[2].number:
+                self._check()
+            n += events(t)
         return n
 
-    def _period(self) -> None:
-        m, d, mm = self.m, self.d, self.mm
-        ctrl = d.ctrl
-        ctrl += np.clip(self.target - ctrl, -self._speed, self._speed)
-        if self.ramps:
-            for w, t0 in list(self.ramps.items()):
-                f = (self.t_phys - t0) / mm.weld_ramp
-                if f >= 1.0:
-                    m.eq_solref[w, 0] = self.stiff
-                    del self.ramps[w]
-                else:
-                    m.eq_solref[w, 0] = mm.weld_soft * (self.stiff / mm.weld_soft) ** f
-        mujoco.mj_step(m, d, mm.substeps)
-        self.steps += 1
-        self.t_phys = self.steps * mm.control_period  # a whole number of timesteps
-        self.motion_log.tick(self.t_phys)
-        if self.on_step:
-            world = cast("PhysicsWorld", self.world)
-            for hook in self.on_step:
-                hook(world)
+    def _stiffen(self) -> None:
+        """Welds switched on lately stiffen from weld_soft to twice the timestep."""
+        m, mm = self.m, self.mm
+        for w, t0 in list(self.ramps.items()):
+            f = (self.t_phys - t0) / mm.weld_ramp
+            if f >= 1.0:
+                m.eq_solref[w, 0] = self.stiff
+                del self.ramps[w]
+            else:
+                m.eq_solref[w, 0] = mm.weld_soft * (self.stiff / mm.weld_soft) ** f
 
     def _check(self) -> None:
         """Stop at the first sign of unstable physics (MuJoCo would quietly reset)."""

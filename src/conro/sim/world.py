@@ -431,6 +431,12 @@ class World:
     def _run(self, until: float) -> int:
         eng = self.engine
         cur = eng.cur  # the calendar queue's current bucket (engine.py): always this list
+        if not (cur or eng.refill()) or cur[0][0] > until:
+            # Nothing is due: what the loop below ends with.  The physics host calls this
+            # every control period, and most periods have no event (bench/physics.py).
+            if eng.now < until:
+                eng.now = until
+            return 0
         refill = eng.refill
         pop = heapq.heappop
         at = eng.at
