@@ -68,3 +68,24 @@ def test_guidance_absorbs_servo_zero_errors_in_physics():
     )
     evs = [r["ev"] for r in result.world.obs.dicts()]
     assert "plan_done" in evs and "m8.f-m1.b" in result.to_dict()["epochs"][-1]["links"]
+
+
+def test_the_scenario_sets_the_receivers_model_and_blind_receivers_cannot_guide():
+    # m1 starts 30 degrees off: the default receivers steer it in; receivers that see
+    # nothing (`infrared: {loss: 1}`) leave it where it is, and the step fails cleanly
+    what, _, last = outcome(ring(m1_yaw=-30.0))
+    assert what == "plan_done" and "m8.f-m1.b" in last["links"]
+    what, t, last = outcome(dict(ring(m1_yaw=-30.0), infrared={"loss": 1.0}))
+    assert what == "plan_failed" and "m8.f-m1.b" not in last["links"]
+    assert last["components"][0]["task"] == "move"
+
+
+def test_a_short_sighted_receiver_is_the_hosts_own():
+    from conro.scenario import load_scenario
+    from conro.scenario.run import _world
+
+    loaded = load_scenario(dict(ring(), infrared={"range": 0.05, "noise": 0.0}))
+    assert (loaded.infrared.range, loaded.infrared.noise, loaded.infrared.loss) == (0.05, 0, 0.05)
+    assert _world(loaded, False, None).body.ir is loaded.infrared
+    physics = load_scenario(dict(ring(), infrared={"range": 0.05}, physics={"timestep": 0.008}))
+    assert _world(physics, False, physics.physics).body.ir is physics.infrared

@@ -51,7 +51,12 @@ _UNSTABLE = (
 
 class MujocoBody:
     def __init__(
-        self, mm: ModuleModel, modules: list[str], links: list[PortLink], extra: list[str]
+        self,
+        mm: ModuleModel,
+        modules: list[str],
+        links: list[PortLink],
+        extra: list[str],
+        ir: Infrared | None = None,
     ) -> None:
         """The MuJoCo model of the starting robot `modules`/`links` (laid out and its loops
         stood up as rings) and of `extra`, the modules scenario events will add later
@@ -87,7 +92,7 @@ class MujocoBody:
         # the unstable warnings' counters, live views of d.warning (run reads them)
         self._unstable = [self.d.warning[w] for w in _UNSTABLE]
         self.motion_log = Motion(self)
-        self.ir = Infrared()  # the docking receivers' model (kinematics.infrared)
+        self.ir = ir if ir is not None else Infrared()  # the docking receivers (infrared.py)
         self._stand_rings()
 
     def _stand_rings(self) -> None:

@@ -15,6 +15,7 @@ import numpy.typing as npt
 from ..core.params import LinkParams
 from ..core.rules import RuleTable
 from ..kinematics.frames import Vec
+from ..kinematics.infrared import Infrared
 from ..sim.observer import Observer
 from ..sim.world import PortLink, World
 from .body import MujocoBody
@@ -36,13 +37,15 @@ class PhysicsWorld(World):
         model: ModuleModel | None = None,
         extra: Iterable[str] = (),
         boot_spread: float | None = None,
+        infrared: Infrared | None = None,
     ) -> None:
-        """As World, plus `model` (a ModuleModel) and `extra`: names of modules that
-        scenario events will add later (MuJoCo's model is built once, for all of them)."""
+        """As World, plus `model` (a ModuleModel), `extra`: names of modules that
+        scenario events will add later (MuJoCo's model is built once, for all of them),
+        and `infrared`: the docking receivers' model (its defaults when None)."""
         modules = list(modules)
         links = list(links)
         mm = model if model is not None else ModuleModel()
-        body = MujocoBody(mm, modules, links, list(extra))
+        body = MujocoBody(mm, modules, links, list(extra), infrared)
         super().__init__(modules, links, params, seed, observer, boot_spread, rules, body)
 
     def warnings(self) -> dict[str, int]:

@@ -21,6 +21,7 @@ from ..core.plan import DO_DOCK, DO_MOVE, DO_UNDOCK
 from ..core.ports import index
 from ..core.rules import RuleTable
 from ..core.tasks import make_task, task_code
+from ..kinematics.infrared import Infrared
 from ..model import Configuration, ConfigurationError, configuration, parse_link
 from ..model.shapes import seeded
 from ..plan.steps import Approach, Dock, Motion, Pose, Step, Target, Undock
@@ -53,6 +54,7 @@ class Loaded:
         rules: RuleTable,
         events: list[Scheduled],
         physics: "ModuleModel | None" = None,
+        infrared: Infrared | None = None,
     ) -> None:
         self.where = where  # the file (or "<scenario>") for messages
         self.base = base  # the folder relative paths are taken from
@@ -64,6 +66,8 @@ class Loaded:
         # its schema entry, its plan's steps as conro.plan.steps forms or None)
         self.events = events
         self.physics = physics  # a physics ModuleModel, or None for the simulator
+        # the docking receivers' model, the same in both hosts
+        self.infrared = infrared if infrared is not None else Infrared()
 
 
 def _key_path(loc: Iterable[int | str]) -> str:
@@ -176,7 +180,9 @@ def load_scenario(source: Source) -> Loaded:
             raise ScenarioError(where, f"expect[{i}].task", f"unknown task {ex.task!r}")
         if ex.gait is not None and ex.gait not in rules.gaits:
             raise ScenarioError(where, f"expect[{i}].gait", f"unknown gait {ex.gait!r}")
-    return Loaded(where, base, model, robot, params, rules, events, physics)
+    given_ir = {k: v for k, v in model.infrared.model_dump().items() if v is not None}
+    infrared = Infrared(**given_ir)
+    return Loaded(where, base, model, robot, params, rules, events, physics, infrared)
 
 
 def _module_model() -> "ModuleModel":

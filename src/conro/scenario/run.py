@@ -151,12 +151,20 @@ def _world(loaded: Loaded, trace: bool, physics: "ModuleModel | None") -> World:
 
         # the simulator's geometry: the module's dimensions, loops closed as the planner does
         mm = loaded.physics if loaded.physics is not None else ModuleModel()
-        body = KinematicBody(mm, close=loop_closer)
+        body = KinematicBody(mm, ir=loaded.infrared, close=loop_closer)
         return World(robot.modules, links, loaded.params, body=body, **kw)
     from ..physics.world import PhysicsWorld
 
     extra = [value.module for _, _, kind, value in loaded.events if kind == "add"]
-    return PhysicsWorld(robot.modules, links, loaded.params, model=physics, extra=extra, **kw)
+    return PhysicsWorld(
+        robot.modules,
+        links,
+        loaded.params,
+        model=physics,
+        extra=extra,
+        infrared=loaded.infrared,
+        **kw,
+    )
 
 
 def run_scenario(

@@ -208,6 +208,30 @@ class Expect(Strict):
     """the task it must have agreed on"""
 
 
+class InfraredSensing(Strict):
+    """The docking connectors' infrared emitters and receivers (kinematics/infrared.py);
+    every key left out keeps its default.  Both hosts read the same model."""
+
+    range: float | None = Field(default=None, gt=0, le=2)
+    """metres at which the signal is gone (default 0.25)"""
+    depth: float | None = Field(default=None, ge=0, le=0.05)
+    """metres the emitter and receiver sit behind their faces (default 0.02)"""
+    sharpness: float | None = Field(default=None, ge=0, le=20)
+    """cone exponent at receiver and emitter: higher is narrower (default 2)"""
+    noise: float | None = Field(default=None, ge=0, le=1)
+    """relative gaussian noise on the strength (default 0.05)"""
+    floor: int | None = Field(default=None, ge=0, le=255)
+    """readings below this strength (0..255) are nothing (default 4)"""
+    bearing_step: float | None = Field(default=None, gt=0, le=90)
+    """degrees per coarse bearing step (default 10)"""
+    bearing_steps: int | None = Field(default=None, ge=1, le=16)
+    """at most this many bearing steps either way (default 3)"""
+    bearing_noise: float | None = Field(default=None, ge=0, le=90)
+    """degrees of gaussian noise on the bearing (default 2)"""
+    loss: float | None = Field(default=None, ge=0, le=1)
+    """probability that a reading is lost (default 0.05; 1: the receivers see nothing)"""
+
+
 class Scenario(Strict):
     name: str = Field(min_length=1)
     """the scenario's name, written into the result"""
@@ -219,6 +243,8 @@ class Scenario(Strict):
     """link timing and loss (section 4 defaults when left out)"""
     physics: bool | dict[str, float | str] = False  # true, or physics parameters to change
     """true runs the MuJoCo backend; or {preset: NAME} and physics parameters to change"""
+    infrared: InfraredSensing = InfraredSensing()
+    """the docking receivers' model: range, noise, loss (both hosts)"""
     rules: str | None = None
     """a decision-rule file that extends the defaults, relative to this file"""
     until: float = Field(gt=0)
