@@ -8,9 +8,13 @@
    cm/min is the reference; under the `fast` preset; and the default with the tuned gait
    (src/conro/data/caterpillar-tuned.yaml).
 3. Rolling: loops of 6, 8 and 10 stood on their side under `move`, per preset.
-4. Ring closing: a snake of 6, 7 and 8 bends into the planner's ring pose with its own
-   servos (driven directly: conro.plan.drive) and docks its tail; the gap between the
-   two connectors before the dock (capture: 3 cm), per preset.
+4. Ring closing: a snake of 6, 7, 8 and 10 is given `reconfigure` to its loop and carries
+   out the planner's plan itself (every module bends its own yaw joint, then m1 guides
+   its back connector in by its infrared readings and latches); when it docked and how
+   many latches it took, or why not, per preset.
+5. Servo torque: which closings the CONRO-like servos (0.3 N.m) cannot do and what
+   torque does them (a snake of 10 flat, in its yaw joints; a snake of 8 standing, in its
+   pitch joints, which then rolls).
 
     python bench/physics.py
     python bench/physics.py --seconds 30 --timestep 0.002

@@ -3,11 +3,12 @@
 For each case the robot is given `reconfigure` with a goal (`to:`, planned when the
 scenario loads) at t = 1 s and `then: move`.  Over many seeds (each a different scenario
 seed: boot times, clock drifts, the docking receivers' noise and loss draws; in physics
-also a random start pose, every module's joints bent up to `--jitter` degrees off the
-planned angle: servo zeros off, as in hand-built modules) it prints: success (the last
-epoch's links are the goal's and its component runs the goal's gait), simulated seconds
-from the task to the new gait's agreement, negotiation/plan messages, and in physics the
-real-time factor during the reconfiguration (from the task to the plan's end).
+also every servo's zero off by up to `--jitter` degrees, drawn per seed, as in hand-built
+modules, so that every pose the plan commands comes out wrong) it prints: success (the
+last epoch's links are the goal's and its component runs the goal's gait), simulated
+seconds from the task to the new gait's agreement, the run's messages in all (the
+negotiations', the plan's and the gait's SYNC), and in physics the real-time factor during
+the reconfiguration (from the task to the plan's end).
 
 Targets (issue 10): >= 95 % success in physics; >= 10x real time during reconfiguration
 for 10 modules; the planner answers in <= 2 s for 10 modules (bench/plan.py).
@@ -107,7 +108,7 @@ def main():
     ap.add_argument("--seeds", type=int, default=50)
     ap.add_argument("--hosts", default="sim,physics")
     ap.add_argument("--cases", default=",".join(CASES))
-    ap.add_argument("--jitter", type=float, default=3.0, help="degrees of start-pose noise")
+    ap.add_argument("--jitter", type=float, default=3.0, help="servo zero error, degrees")
     args = ap.parse_args()
     console = Console(width=130)
     table = Table(title=f"self-reconfiguration, {args.seeds} seeds (one core of this machine)")

@@ -1,7 +1,8 @@
 """Draw the pictures of README.md and docs/ that come from runs: epoch drawings, timelines,
 screenshots of the HTML report (Debian's chromium through Playwright), and the demo's
 physics still and centre-of-mass paths (MuJoCo, as `conro demo` makes them), and the
-video of a snake closing itself into a loop in MuJoCo with a still from it.
+videos of snake-to-loop and snake-to-t in MuJoCo, carried out by the modules' own plans,
+with stills from them.
 
     python docs/make_pictures.py
 """

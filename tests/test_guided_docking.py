@@ -89,3 +89,15 @@ def test_a_short_sighted_receiver_is_the_hosts_own():
     assert _world(loaded, False, None).body.ir is loaded.infrared
     physics = load_scenario(dict(ring(), infrared={"range": 0.05}, physics={"timestep": 0.008}))
     assert _world(physics, False, physics.physics).body.ir is physics.infrared
+
+
+def test_a_move_agreed_during_a_plan_stops_its_guided_dock():
+    source = ring(m1_yaw=-30.0)  # m1 has to steer: its guided dock would take a while
+    source["events"][0]["task"]["plan"].append({"path": ["f"], "pose": {"yaw": 0}, "over": 1.0})
+    source["events"].append({"at": 3.3, "task": {"module": "m4", "name": "move", "priority": 3}})
+    source["until"] = 15.0
+    trace = list(run_scenario(source, trace=True).world.obs.dicts())
+    (agreed,) = [r["t"] for r in trace if r["m"] == "m1" and r["ev"] == "behaviour"]
+    assert [r["m"] for r in trace if r["ev"] == "plan_superseded"] == ["m1"]
+    after = {r["ev"] for r in trace if r["t"] > agreed}
+    assert not after & {"guiding", "sensed", "dock", "motion", "plan_done", "plan_failed"}

@@ -17,6 +17,7 @@ from conro.core.params import LinkParams
 from conro.core.plan import (
     DO_DOCK,
     DO_MOVE,
+    DO_UNDOCK,
     MOVE_SIZE,
     Plan,
     decode_move,
@@ -24,7 +25,7 @@ from conro.core.plan import (
     stamp_wait,
 )
 from conro.core.ports import B, F, L, R
-from conro.core.registry import K_MOVE, K_PLAN_DONE, SLOT_MASK, SLOT_MOTION, key_token
+from conro.core.registry import K_MOVE, K_PLAN_DONE, SLOT_MASK, SLOT_MOTION, SLOT_PLAN, key_token
 from conro.core.tasks import MOVE, RECONFIGURE
 
 P = LinkParams()
@@ -128,7 +129,7 @@ def test_a_together_step_starts_every_module_at_once_and_waits_for_every_outcome
     assert origin.start == pytest.approx(0.3)
     sent = origin.ctl.sent
     assert [(c, k) for c, k, _ in sent] == [(F, K_MOVE), (F, K_MOVE)]
-    assert origin.ctl.posed and ("motion", (150, 127, 2.0)) in [
+    assert origin.ctl.posed and ("motion", (0, 150, 127, 2.0)) in [
         (a, b) for op, a, b in out if op == A.NOTE
     ]
     # the wait is written as a frame leaves: the start less the time it takes to arrive
@@ -262,3 +263,74 @@ def test_a_posed_module_keeps_its_pose_under_reconfigure_and_gives_it_up_after()
     neg.task = MOVE
     ctl.behaviour_start(0.0, neg, [])
     assert not ctl.posed
+
+
+def test_guidance_that_cannot_steer_tries_the_latch_after_its_patience():
+    # strong but off-centre: where its joints cannot turn the connector (the other half is
+    # not the held one, or the yaw joint is at its limit) the guide must not read forever
+    for topo, yaw in ((0b0010, 127), (0b0001, 254)):
+        ctl = Ctl(topo)
+        ctl.yaw = yaw
+        guide = Guide(ctl)
+        guide.begin(0.0, F, lambda *a: None, [])
+        for k in range(P.guide_patience - 1):
+            out = []
+            guide.sensed(0.1 * (k + 1), F, (250, 2, 0), out)
+            assert out == [(A.SENSE, F, None)] and ctl.yaw == yaw
+        out = []
+        guide.sensed(1.0, F, (250, 2, 0), out)
+        assert out == [(A.DOCK, F, None)]
+
+
+def test_guidance_that_steers_is_patient_only_with_readings_it_cannot_improve():
+    ctl = Ctl(0b0001)
+    guide = Guide(ctl)
+    guide.begin(0.0, F, lambda *a: None, [])
+    for k in range(3 * P.guide_patience):  # it turns every time: no latch yet
+        out = []
+        guide.sensed(0.1 * (k + 1), F, (250, 2 if k % 2 else -2, 0), out)
+        assert A.DOCK not in [op for op, _, _ in out]
+
+
+def test_a_long_motion_has_its_deadline_after_its_end():
+    origin = Plan(Ctl())
+    out = []
+    steps = (((((F,), 150, 127),), 35.0, DO_MOVE), ((), F, DO_DOCK))
+    origin.begin(0.0, steps, MOVE, 0, out)
+    (wait,) = [b for op, a, b in out if op == A.TIMER and a & SLOT_MASK == SLOT_PLAN]
+    assert wait == pytest.approx(origin.start + 35.0 + P.step_timeout)
+    assert wait > 35.0 + P.step_timeout
+    out = []
+    origin._reply(36.0, 0, True, (0, 0), out)  # the motion's outcome, late but in time
+    (wait,) = [b for op, a, b in out if op == A.TIMER and a & SLOT_MASK == SLOT_PLAN]
+    assert wait == P.step_timeout  # a dock's deadline is the step timeout
+
+
+def test_another_task_agreed_supersedes_the_plan_everywhere():
+    origin = Plan(Ctl(0b0001))
+    out = []
+    origin.begin(0.0, (((), F, DO_DOCK), ((), F, DO_UNDOCK)), MOVE, 0, out)
+    (key,) = [a for op, a, b in out if op == A.TIMER and a & SLOT_MASK == SLOT_PLAN]
+    assert origin.guide.state != 0  # guiding
+    out = []
+    origin.abandon(1.0, out)
+    assert out == [(A.NOTE, "plan_superseded", 0)] and origin.steps == ()
+    # what was under way is dropped: readings, the latch, the outcome, the deadline
+    for event in (
+        lambda o: origin.sensed(1.1, F, strong(), o),
+        lambda o: origin.docked(1.2, F, True, o),
+        lambda o: origin._reply(1.3, 0, True, (0, 0), o),
+        lambda o: origin.on_timer(P.step_timeout, key_token(key), o),
+    ):
+        out = []
+        event(out)
+        assert out == []
+    assert origin.ctl.finished == [] and origin.ctl.sent == []  # no hand-over: the winner runs
+    # a module moving for the plan stops at once
+    actor = Plan(Ctl())
+    msg = encode_move(0, 200, 127, 2.0, (0, 0), (0, 0))
+    actor.on_move(0.0, B, *decode_move(msg)[:-1], 0.0, out := [])
+    actor.abandon(0.5, out := [])
+    assert out == []  # nothing of a plan's own here
+    actor.on_ramp_timer(0.6, actor.ramp.token, out)
+    assert out == [] and actor.ctl.sent == []  # no more steps, no outcome

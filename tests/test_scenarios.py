@@ -12,7 +12,6 @@ from conro.scenario import ScenarioError, run_scenario
 
 SCENARIOS = Path(__file__).resolve().parent.parent / "scenarios"
 PAPER = sorted(p.name for p in SCENARIOS.glob("*.yaml"))
-PAPER_CASES = PAPER
 
 
 def test_every_experiment_of_the_paper_ships():
@@ -28,7 +27,7 @@ def test_every_experiment_of_the_paper_ships():
         assert f"{name}.yaml" in PAPER
 
 
-@pytest.mark.parametrize("name", PAPER_CASES)
+@pytest.mark.parametrize("name", PAPER)
 def test_experiment_passes_check_through_the_cli(name, tmp_path, capsys):
     out = tmp_path / "result.json"
     assert main(["run", str(SCENARIOS / name), "--check", "--out", str(out)]) == 0
@@ -155,14 +154,16 @@ def test_a_dock_with_nothing_in_reach_fails_and_the_plan_ends():
     }
     result = run_scenario(source)
     evs = [
-        (r["ev"], r.get("ok"), r["t"])
+        (r["ev"], r["ok"] if r["ev"] == "dock" else r.get("arg"), r["t"])
         for r in result.world.obs.dicts()
         if r["ev"] in ("dock", "plan_failed", "sensed")
     ]
     # nothing is sensed; guidance tries the latch after its patience, again and again,
     # until its time is up: then the step and the plan have failed
-    assert {e[:2] for e in evs[:-1]} == {("dock", False), ("sensed", None)}
-    assert evs[-1][:2] == ("plan_failed", None)
+    readings = [e[1] for e in evs if e[0] == "sensed"]
+    assert len(readings) > 8 and {reading for _, reading in readings} == {None}  # nothing
+    assert {e[:2] for e in evs[:-1] if e[0] == "dock"} == {("dock", False)}
+    assert evs[-1][:2] == ("plan_failed", 1)  # its first step
     assert evs[-1][2] == pytest.approx(1.0 + LinkParams().guide_timeout, abs=1.5)
 
 
@@ -328,7 +329,7 @@ def test_bad_scenario_raises_scenario_error_from_the_api():
         run_scenario({"name": "x", "robot": "snake:2"})
 
 
-@pytest.mark.parametrize("name", PAPER_CASES)
+@pytest.mark.parametrize("name", PAPER)
 def test_experiment_still_holds_with_heavy_loss(name):
     # SPEC section 4: the robot must still converge with loss up to 0.3.
     import yaml

@@ -127,6 +127,30 @@ def test_a_motion_through_another_module_is_refused_and_noted():
     assert sum(r[2] == "blocked" for r in world.obs.records) == 1
 
 
+def test_a_stalled_servo_keeps_its_target_and_goes_there_once_the_way_is_free():
+    world = make_world("snake:6")
+    body = world.body
+    for name in ("m1", "m2", "m3", "m4"):
+        command(world, name, YAW, deg_to_step(65))
+    command(world, "m5", YAW, deg_to_step(65), t=1.0)  # the tail would run into the head
+    assert body.angles[2 * 4 + YAW] == 0.0  # stalled, straight
+    command(world, "m1", YAW, deg_to_step(0), t=2.0)  # the head moves out of the way
+    command(world, "m2", YAW, deg_to_step(0), t=2.0)
+    assert math.degrees(body.angles[2 * 4 + YAW]) == pytest.approx(65, abs=0.5)  # it went on
+    assert sum(r[2] == "blocked" for r in world.obs.records) == 1
+    # a new target replaces the one it stalled on; a dead servo turns no more
+    command(world, "m1", YAW, deg_to_step(65), t=3.0)
+    command(world, "m2", YAW, deg_to_step(65), t=3.0)
+    command(world, "m5", YAW, deg_to_step(20), t=3.0)
+    assert math.degrees(body.angles[2 * 4 + YAW]) == pytest.approx(20, abs=0.5)
+    command(world, "m5", YAW, deg_to_step(65), t=4.0)  # stalls again: m1 is back
+    assert math.degrees(body.angles[2 * 4 + YAW]) == pytest.approx(20, abs=0.5)
+    body.fail(4)
+    command(world, "m1", YAW, deg_to_step(0), t=5.0)
+    command(world, "m2", YAW, deg_to_step(0), t=5.0)
+    assert math.degrees(body.angles[2 * 4 + YAW]) == pytest.approx(20, abs=0.5)
+
+
 def test_a_split_keeps_every_pose_and_each_part_moves_on_its_own():
     world = make_world("snake:6")
     for name in world.names:

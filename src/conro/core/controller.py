@@ -422,8 +422,8 @@ class Controller:
             return
         if neg.task != RECONFIGURE:
             self.posed = False
-            if self.plan is not None and self.plan.ramp is not None:
-                self.plan.ramp.stop()
+            if self.plan is not None:
+                self.plan.abandon(now, out)
         choice = self.rules.select(neg.task, neg.gait, neg.role, neg.axial, neg.total)
         runner = self.runner
         if runner is not None:

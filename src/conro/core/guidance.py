@@ -10,8 +10,10 @@ the receiver's own frame, positive to the left and up) decides what it does next
 * otherwise it turns its own joints towards the bearing, `steer_gain` servo steps per
   bearing step, when they can move the docking connector (the other half of the module
   is the one held by its links), and reads again;
-* `guide_patience` centred readings that stay weak, or as many readings of nothing, and
-  it tries the latch anyway (the host's capture rule decides);
+* `guide_patience` readings that steering cannot improve (nothing sensed, centred but
+  weak, or off-centre where the joints cannot turn the connector: the other half is not
+  the held one, or the joints are at their limits), counted together since the last
+  latch, and it tries the latch anyway (the host's capture rule decides);
 * after `guide_timeout` the dock has failed: the plan's step is reported not ok.
 
 The signs: turning the yaw joint left turns a connector of the front half (l, r, f) left,
@@ -56,6 +58,11 @@ class Guide:
         self.weak = 0
         out.append((DOCK, self.c, None))
 
+    def stop(self):
+        """Abandon the dock (another task won): what arrives for it later is ignored."""
+        self.state = IDLE
+        self.done = None
+
     def _finish(self, now, ok, out):
         self.state = IDLE
         done = self.done
@@ -82,8 +89,10 @@ class Guide:
         if centred and strength >= p.dock_strength:
             self._latch(out)
             return
-        self._steer(h, v, out)
-        if centred:
+        if not self._steer(h, v, out) or centred:
+            # centred but weak, or off-centre where our joints cannot turn the connector
+            # (the other half is not the held one, or the joints are at their limits):
+            # patience, then the latch (the capture rule decides)
             self.weak += 1
             if self.weak >= p.guide_patience:
                 self._latch(out)
@@ -91,18 +100,21 @@ class Guide:
         self._sense(out)
 
     def _steer(self, h, v, out):
-        """Turn the joints towards the bearing, if they move the docking connector."""
+        """Turn the joints towards the bearing, if they move the docking connector;
+        returns whether a joint moved."""
         ctl = self.ctl
         topo = ctl.prober.topo
         held = topo & 0b1110 if self.c == B else topo & 1  # the other half's links
         if not held:
-            return
+            return False
+        n = len(out)
         gain = ctl.p.steer_gain
         turn = gain * h if self.c != B else -gain * h
         if turn:
             ctl.move_joint(YAW, ctl.yaw + turn, out)
         if v:
             ctl.move_joint(PITCH, ctl.pitch + gain * v, out)
+        return len(out) > n
 
     def latched(self, now, c, ok, out):
         """Our DOCK on c was carried out (ok) or found nothing to catch."""

@@ -32,10 +32,6 @@ class Ramp:
         self.token = 0  # of the latest timer
         self.done = None  # called (now, out) once the targets are commanded; None: idle
 
-    @property
-    def moving(self):
-        return self.done is not None
-
     def run(self, now, start, over, pitch, yaw, done, out):
         """Move to servo steps (pitch, yaw) from local time `start` over `over` seconds,
         then call done(now, out)."""
@@ -61,7 +57,7 @@ class Ramp:
     def _step(self, now, out):
         self.token = t = next_token(self.token)
         key = timer_key(t, SLOT_MOTION)
-        if now < self.start:
+        if now < self.start - 1e-9:  # (a timer due at the start may land a hair early)
             out.append((TIMER, key, self.start - now))
             return
         dp = self.p1 - self.p0

@@ -47,7 +47,8 @@ STATE_NAMES = ("NO_PLAN", "STEP_OUT")
 BEGIN = 0  # the task with a plan was taken up here
 OUTCOME = 1  # the outcome of our current step came back
 STEP_DUE = 2  # the current step's deadline
-EVENT_NAMES = ("begin", "outcome", "deadline")
+SUPERSEDED = 3  # the component agreed on another task than the plan's
+EVENT_NAMES = ("begin", "outcome", "deadline", "superseded")
 # fmt: off
 TRANSITIONS = (
     # state     event     guard (in words)                         action        next
@@ -58,13 +59,16 @@ TRANSITIONS = (
     (STEP_OUT, OUTCOME,  "failed: plan_failed",                    "hand_over",  (NO_PLAN,)),
     (STEP_OUT, OUTCOME,  "an outcome of another step",             "nothing",    (STEP_OUT,)),
     (STEP_OUT, STEP_DUE, "the step was never confirmed",           "hand_over",  (NO_PLAN,)),
+    (STEP_OUT, SUPERSEDED, "another task won: plan_superseded",     "abandon",    (NO_PLAN,)),
     (NO_PLAN,  OUTCOME,  "(a late outcome)",                       "nothing",    (NO_PLAN,)),
     (NO_PLAN,  STEP_DUE, "(a stale deadline)",                     "nothing",    (NO_PLAN,)),
+    (NO_PLAN,  SUPERSEDED, "(stops this module's part, if any)",    "abandon",    (NO_PLAN,)),
 )
 # fmt: on
 WHY = {
     "next_step": "send the next step along its path (PLAN), arm its deadline",
     "hand_over": "take up the task that follows the plan (a newer negotiation)",
+    "abandon": "stop this module's motion and guided dock; the origin drops its steps",
     "nothing": "",
 }
 
@@ -196,7 +200,7 @@ class Plan:
             return
         self.index += 1
         step = self.steps[self.index]
-        out.append((TIMER, timer_key(self.token, SLOT_PLAN), self.ctl.p.step_timeout))
+        key = timer_key(self.token, SLOT_PLAN)
         if step[2] == DO_MOVE:
             poses, over = step[0], step[1]
             far = 0
@@ -204,13 +208,32 @@ class Plan:
                 far = len(pose[0]) if len(pose[0]) > far else far
             # Every module starts when the farthest can have heard (a retry each hop).
             self.start = now + 2 * (far + 1) * self.ctl.hop_time(MOVE_SIZE)
+            # the deadline counts from the motion's end: a long motion is not a lost step
+            out.append((TIMER, key, self.start - now + over + self.ctl.p.step_timeout))
             self.awaiting = len(poses)
             for path, pitch, yaw in poses:
                 self._arrive_move(now, self.index, pitch, yaw, over, pack_hops(path), (0, 0), out)
             return
+        out.append((TIMER, key, self.ctl.p.step_timeout))
         path, connector, do = step
         self.awaiting = 1
         self._arrive(now, self.index, do, connector, pack_hops(path), (0, 0), out)
+
+    def abandon(self, now, out):
+        """Another task than the plan's won the negotiation: this module drops its part
+        (its motion, its guided dock, an undock still to come) and, at the origin, the
+        steps not yet done (note plan_superseded; no hand-over: the winner runs)."""
+        if self.ramp is not None:
+            self.ramp.stop()
+        if self.guide is not None:
+            self.guide.stop()
+        self.acting = None
+        self.letting_go = -1
+        if self.steps:
+            out.append((NOTE, "plan_superseded", self.index))
+            self.steps = ()
+            self.index = -1
+            self.token = next_token(self.token)  # its deadline is stale
 
     def on_timer(self, now, token, out):
         """The current step's deadline (STEP_DUE): never confirmed, the plan ends."""
@@ -272,7 +295,7 @@ class Plan:
         if self.ramp is None:
             self.ramp = Ramp(self.ctl)
         self.ctl.posed = True
-        out.append((NOTE, "motion", (pitch, yaw, over)))
+        out.append((NOTE, "motion", (step, pitch, yaw, over)))
 
         def moved(now, out):
             self._reply(now, step, True, back, out)

@@ -65,7 +65,10 @@ def signal(ir: Infrared, here: ConnectorPose, there: ConnectorPose) -> tuple[flo
     if dist >= ir.range:
         return 0.0, 0.0, 0.0
     d = (there[0] - ir.depth * there[1]) - (point - ir.depth * normal)
-    u = d / float(np.linalg.norm(d))
+    gap = float(np.linalg.norm(d))
+    if gap == 0.0:  # emitter and receiver at one point (depth 0, faces together): on axis
+        return (1 - dist / ir.range) ** 2, 0.0, 0.0
+    u = d / gap
     off_receiver = _angle(normal, u)
     off_emitter = _angle(there[1], -u)
     if off_receiver >= math.pi / 2 or off_emitter >= math.pi / 2:

@@ -82,7 +82,7 @@ class MujocoBody:
         self.steps = 0  # control periods done
         # f(world) after every control period (video, probes)
         self.on_step: list[Callable[[PhysicsWorld], None]] = []
-        # True: the servos are driven from outside (plan.drive), JOINT actions are ignored
+        # True: the servos are driven from outside (a test's), JOINT actions are ignored
         self.external_joints = False
         # Each servo's zero as built, off its nominal (radians): none by default; a
         # benchmark draws calibration errors (physics/perturb.py) that guidance must absorb.

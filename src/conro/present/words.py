@@ -67,19 +67,19 @@ class _Told:
         self.steps: list[str] = []
         self.end: str | None = None
         self.t: float | None = None  # when it ended
-        self.moving: tuple[float, list[str], str] | None = None  # (over, modules, line)
+        self.moving: tuple[int, list[str], str] | None = None  # (step, modules, line)
         self.guide: dict[str, Any] | None = None  # the guided dock under way
 
     def motion(self, r: dict[str, Any]) -> None:
         """A module began its part of a motion: one line per motion, its modules grow."""
-        over = r["arg"][2]
-        if self.moving is None or self.moving[0] != over or self.steps[-1] != self.moving[2]:
-            self.moving = (over, [], "")
+        step, over = r["arg"][0], r["arg"][3]
+        if self.moving is None or self.moving[0] != step or self.steps[-1] != self.moving[2]:
+            self.moving = (step, [], "")
             self.steps.append("")
         names = self.moving[1]
         names.append(r["m"])
         line = f"moves: {modules(names)} over {over:g} s"
-        self.moving = (over, names, line)
+        self.moving = (step, names, line)
         self.steps[-1] = line
 
     def guiding(self, r: dict[str, Any]) -> None:
@@ -126,6 +126,9 @@ class _Told:
         if r["ev"] == "plan_done":
             self.end = f"done at {r['t']:.2f} s"
             return
+        if r["ev"] == "plan_superseded":
+            self.end = f"given up at step {r['arg'] + 1} ({r['t']:.2f} s): another task won"
+            return
         why = ""
         if self.guide is not None:
             g = self.guide
@@ -163,6 +166,6 @@ def plans(trace: Iterable[dict[str, Any]]) -> list[str]:
             told.latch(r)
         elif ev == "undock":
             told.undock(r)
-        elif ev in ("plan_done", "plan_failed"):
+        elif ev in ("plan_done", "plan_failed", "plan_superseded"):
             told.over(r)
     return [p.line() for p in out]

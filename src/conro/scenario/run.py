@@ -256,6 +256,7 @@ _KEPT = (
     "plan",
     "plan_done",
     "plan_failed",
+    "plan_superseded",
     "motion",
     "guiding",
     "sensed",

@@ -16,7 +16,9 @@ from those poses.
 * Collisions: in a piece of at most COLLIDE_LIMIT modules that has no loop, a joint
   motion whose end pose would put one of its modules' boxes into another's
   (kinematics.collide) is refused: the joint stays where it was, as a stalled servo
-  does (only the end pose is checked: the joint jumps there).  Bigger pieces, and loops
+  does, and keeps its target: it is tried again whenever another joint of its piece moves
+  or the piece's links change, and goes there once nothing is in the way (only end poses
+  are checked: a joint jumps to its target).  Bigger pieces, and loops
   (whose tree layout is not where the modules are once the joints move), are not
   checked.  Nor are two pieces against each other: with no forces, one cannot push the
   other away as it would (a snake just cut would stall against its other half), so
@@ -105,6 +107,8 @@ class KinematicBody:
         self.close = close
         self.angles = array("d")  # (pitch, yaw) of each module, radians as commanded
         self.piece: list[Piece] = []  # module number -> its piece
+        # joint (2 * module + joint) -> the angle its stalled servo still turns towards
+        self.stalled: dict[int, float] = {}
 
     @property
     def mm(self) -> Dimensions:
@@ -153,6 +157,8 @@ class KinematicBody:
             p.nlinks += q.nlinks
         p.nlinks += 1
         p.settle(COLLIDE_LIMIT)
+        if self.stalled:
+            self._unstall(p)
 
     def detach(self, male: int, female: int) -> None:
         """(Called while the world's peer table still holds the link.)"""
@@ -166,6 +172,8 @@ class KinematicBody:
         side = reach(j, adj)
         if i in side:  # a loop's link: the piece holds together
             p.settle(COLLIDE_LIMIT)
+            if self.stalled:
+                self._unstall(p)
             return
         part, end = (reach(i, adj), i) if p.anchor in side else (side, j)
         # the part cut off is anchored at its end of the link, where it is just now
@@ -182,6 +190,9 @@ class KinematicBody:
         p.nlinks -= q.nlinks
         p.settle(COLLIDE_LIMIT)
         q.settle(COLLIDE_LIMIT)
+        if self.stalled:
+            self._unstall(p)
+            self._unstall(q)
 
     def _back_via_tree(self, p: Piece, held: list[Link], m: int) -> Transform:
         """Module m's back frame by forward kinematics along the tree path only."""
@@ -191,10 +202,12 @@ class KinematicBody:
         return poses.back[cast(Any, m)]
 
     def remove(self, i: int) -> None:
-        pass  # its links are cut already: it is a piece of its own, absent
+        self.fail(i)  # its links are cut already: it is a piece of its own, absent
 
     def fail(self, i: int) -> None:
-        pass  # its latches hold and its joints stay where they are
+        # its latches hold and its joints stay where they are: a dead servo turns no more
+        self.stalled.pop(2 * i, None)
+        self.stalled.pop(2 * i + 1, None)
 
     # -- geometry ------------------------------------------------------------------------
     def _anchor_pose(self, p: Piece) -> Transform:
@@ -233,16 +246,29 @@ class KinematicBody:
 
     # -- joints --------------------------------------------------------------------------
     def joint(self, i: int, t: float, joint: int, step: int) -> bool:
-        """Set the joint; False (and the joint unchanged) if the motion is refused."""
+        """Set the joint; False (and the joint unchanged, its target kept) if the motion
+        is refused."""
         # The hot path of big robots: O(1), the kinematics left for when they are asked.
         k = 2 * i + joint
         new = (step - STEP_STRAIGHT) * _RAD_PER_STEP
+        stalled = self.stalled
+        if stalled:
+            stalled.pop(k, None)  # a new target replaces the one it stalled on
+        if new == self.angles[k]:
+            return True
+        if not self._turn(k, new):
+            stalled[k] = new
+            return False
+        if stalled:
+            self._unstall(self.piece[i])
+        return True
+
+    def _turn(self, k: int, new: float) -> bool:
+        """Turn joint k to `new` unless that drives a module of its piece into another."""
         angles = self.angles
         old = angles[k]
-        if new == old:
-            return True
         angles[k] = new
-        p = self.piece[i]
+        p = self.piece[k >> 1]
         if not p.checked:
             p.poses = None
             return True
@@ -256,6 +282,17 @@ class KinematicBody:
                 return False
             angles[k], p.poses = new, after
         return True
+
+    def _unstall(self, p: Piece) -> None:
+        """Something of piece p moved: its stalled servos try their targets again (in
+        joint order, until none gets further)."""
+        moved = True
+        while moved:
+            moved = False
+            for k in sorted(self.stalled):
+                if self.piece[k >> 1] is p and self._turn(k, self.stalled[k]):
+                    del self.stalled[k]
+                    moved = True
 
     def _hits(self, p: Piece) -> set[tuple[int, int]]:
         """Pairs of overlapping modules of piece p (poses of now)."""

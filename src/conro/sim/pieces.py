@@ -5,7 +5,9 @@ pose is fixed while the piece holds together; every other member's pose follows 
 forward kinematics (kinematic.py) from the anchor over the links.  Pieces merge when a
 link is made (the smaller one is absorbed, so that building a robot of n links costs
 O(n log n)) and split when one is cut; a split keeps every module's world pose, each
-part anchored at a module whose pose it keeps.
+part anchored at a module whose pose it keeps.  A loop's link cut leaves one piece, laid
+out again over its remaining links: where the joints did not close the loop exactly, the
+modules past the cut move by the closure error (a real loop would spring open by it).
 
 A piece keeps its members and the number of its links, not the links: those are the
 world's peer table's (`links`), so that geometry costs a few bytes per module.  Links are
