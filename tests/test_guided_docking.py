@@ -38,7 +38,9 @@ def outcome(source, physics=False):
 
 @settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(
-    st.floats(-50.0, 20.0),  # m1's yaw error (it turns that way: it overlaps m8 beyond +20)
+    # m1's yaw error: it overlaps m8 beyond +20; beyond -40, with the ring opened by m5 and
+    # m1 pitched too, the partner's emitter leaves its receiver's cone (mapped on a grid)
+    st.floats(-40.0, 20.0),
     st.floats(-20.0, 20.0),  # m1's pitch error
     st.floats(-6.0, 6.0),  # m5's yaw error: the ring opens or closes by it
 )

@@ -208,7 +208,14 @@ def _start(path, out, *args):
         stdout=subprocess.PIPE,
         stderr=subprocess.STDOUT,
         start_new_session=True,  # its own process group: the test stops all of it
+        # Ctrl-C as at a terminal: a test run started in the background (CI's shell) may
+        # hand down SIGINT ignored, and Python then never raises KeyboardInterrupt
+        preexec_fn=_interruptible,
     )
+
+
+def _interruptible():
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
 
 
 def _wait_for_lines(out, n, proc, timeout=120):
