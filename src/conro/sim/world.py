@@ -429,83 +429,87 @@ class World:
         return n
 
     def _run(self, until: float) -> int:
-        eng = self.engine
-        cur = eng.cur  # the calendar queue's current bucket (engine.py): always this list
-        refill = eng.refill
-        pop = heapq.heappop
-        at = eng.at
-        ctl = self.ctl
-        rate = self.rate
-        alive = self.alive
-        peer = self.peer
-        do = self._do
-        rnd = self.rng.random
-        n = 0
-        npulse = 0
-        while (cur or refill()) and cur[0][0] <= until:
-            t, _, kind, i, a, b = pop(cur)
-            eng.now = t
-            n += 1
-            if kind == EV_TIMER:
-                if not alive[i]:
-                    continue
-                if a != TICK:
-                    do(i, t, ctl[i].on_timer(t * rate[i], a))
-                    continue
-                # The probing tick, the most frequent event of all.  Its usual answer is
-                # pulses and the next tick: carried out here, inline (the pulse loop is
-                # _pulse written out: calling it costs 6-15 % of a probing run).  Any other
-                # action makes it a tick that changed something: the general path.
-                acts = ctl[i].on_tick(t * rate[i])
-                for act in acts:
-                    if act[0] != _PROBE and act[0] != _TIMER:
-                        do(i, t, acts)
-                        break
-                else:
-                    for op, x, y in acts:
-                        if op == _TIMER:
-                            at(t + y / rate[i], EV_TIMER, i, x)
-                            continue
-                        base = i * 4
-                        loss = self.loss
-                        for c in (0, 1, 2, 3):
-                            if x >> c & 1:
-                                q = peer[base + c]
-                                if q < 0 or not alive[q >> 2]:
-                                    continue
-                                if loss and rnd() < loss:
-                                    self.pulses_lost += 1
-                                    continue
-                                j = q >> 2
-                                npulse += 1
-                                more = ctl[j].on_probe(t * rate[j], q & 3, y[c])
-                                if more:
-                                    do(j, t, more)
-            elif kind == EV_LINE:
-                if alive[i]:
-                    do(i, t, ctl[i].on_line(t * rate[i], a, b))
-            elif kind == EV_FRAME:
-                src, data = b
-                # The frame is lost if the link broke (or the receiver died) in flight.
-                if alive[i] and peer[src] == i * 4 + a:
-                    self.obs.frame_arrived(t, i, a, data)
-                    do(i, t, ctl[i].on_frame(t * rate[i], a, data))
-            elif kind == EV_DOCK:
-                if alive[i]:
-                    do(i, t, ctl[i].on_dock(t * rate[i], a, b))
-            elif kind == EV_SENSE:
-                if alive[i]:
-                    reading = self.body.sense(i, a)
-                    self.obs.note(t, i, "sensed", (a, reading))
-                    do(i, t, ctl[i].on_sense(t * rate[i], a, reading))
-            elif kind == EV_BOOT:
-                if alive[i]:
-                    self.obs.note(t, i, "boot", None)
-                    do(i, t, ctl[i].start(t * rate[i]))
+        return _loop(self, until)
+
+
+def _loop(world: World, until: float) -> int:
+    """World._run: the loop, as a function of its own (the compiled build types its locals,
+    world.pxd; a method of a class that stays a Python class cannot be)."""
+    eng = world.engine
+    cur = eng.cur  # the calendar queue's current bucket (engine.py): always this list
+    pop = heapq.heappop
+    ctl = world.ctl
+    rate = world.rate
+    alive = world.alive
+    peer = world.peer
+    do = world._do
+    rnd = world.rng.random
+    n = 0
+    npulse = 0
+    while (cur or eng.refill()) and cur[0][0] <= until:
+        t, _, kind, i, a, b = pop(cur)
+        eng.now = t
+        n += 1
+        if kind == EV_TIMER:
+            if not alive[i]:
+                continue
+            if a != TICK:
+                do(i, t, ctl[i].on_timer(t * rate[i], a))
+                continue
+            # The probing tick, the most frequent event of all.  Its usual answer is
+            # pulses and the next tick: carried out here, inline (the pulse loop is
+            # _pulse written out: calling it costs 6-15 % of a probing run).  Any other
+            # action makes it a tick that changed something: the general path.
+            acts = ctl[i].on_tick(t * rate[i])
+            for act in acts:
+                if act[0] != _PROBE and act[0] != _TIMER:
+                    do(i, t, acts)
+                    break
             else:
-                self._apply(t, a, b)
-        if eng.now < until:
-            eng.now = until
-        self.events += n
-        self.pulses += npulse
-        return n
+                for op, x, y in acts:
+                    if op == _TIMER:
+                        eng.at(t + y / rate[i], EV_TIMER, i, x)
+                        continue
+                    base = i * 4
+                    loss = world.loss
+                    for c in (0, 1, 2, 3):
+                        if x >> c & 1:
+                            q = peer[base + c]
+                            if q < 0 or not alive[q >> 2]:
+                                continue
+                            if loss and rnd() < loss:
+                                world.pulses_lost += 1
+                                continue
+                            j = q >> 2
+                            npulse += 1
+                            more = ctl[j].on_probe(t * rate[j], q & 3, y[c])
+                            if more:
+                                do(j, t, more)
+        elif kind == EV_LINE:
+            if alive[i]:
+                do(i, t, ctl[i].on_line(t * rate[i], a, b))
+        elif kind == EV_FRAME:
+            src, data = b
+            # The frame is lost if the link broke (or the receiver died) in flight.
+            if alive[i] and peer[src] == i * 4 + a:
+                world.obs.frame_arrived(t, i, a, data)
+                do(i, t, ctl[i].on_frame(t * rate[i], a, data))
+        elif kind == EV_DOCK:
+            if alive[i]:
+                do(i, t, ctl[i].on_dock(t * rate[i], a, b))
+        elif kind == EV_SENSE:
+            if alive[i]:
+                reading = world.body.sense(i, a)
+                world.obs.note(t, i, "sensed", (a, reading))
+                do(i, t, ctl[i].on_sense(t * rate[i], a, reading))
+        elif kind == EV_BOOT:
+            if alive[i]:
+                world.obs.note(t, i, "boot", None)
+                do(i, t, ctl[i].start(t * rate[i]))
+        else:
+            world._apply(t, a, b)
+    if eng.now < until:
+        eng.now = until
+    world.events += n
+    world.pulses += npulse
+    return n

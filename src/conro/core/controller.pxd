@@ -1,0 +1,41 @@
+# Cython declarations for controller.py (the optional compiled build, setup.py).  The .py
+# file is the source and runs as it is on CPython and MicroPython; this only makes the
+# controller an extension type whose attributes are C fields, and lets it call its prober
+# and its own methods directly.  Only the prober is typed (tests give the other layers
+# stand-ins); numbers stay Python objects.
+
+from conro.core.link cimport Link
+from conro.core.probing cimport Prober
+
+cdef class Controller:
+    cdef public object p
+    cdef public object rng
+    cdef public Link link
+    cdef public Prober prober
+    cdef public object pitch
+    cdef public object yaw
+    cdef public object sent
+    cdef public object received
+    cdef public object bad_frames
+    cdef public object neg
+    cdef public object rules
+    cdef public object runner
+    cdef public object plan
+    cdef public object pending
+    cdef public object posed
+    cdef public object _out
+    cdef public object on_probe
+
+    cpdef start(self, now)
+    cpdef on_tick(self, now)
+    cpdef on_timer(self, now, key)
+    cpdef on_line(self, now, c, level)
+    cpdef on_frame(self, now, c, data)
+    cpdef _tick_changed(self, now, seen, acts)
+    cpdef _link(self)
+    cpdef link_signed(self, c, sig)
+    cpdef link_evidence(self, now, c)
+    cpdef link_delivered(self, now, c, kind)
+    cpdef link_received(self, now, c, kind, payload)
+    cpdef link_stamp(self, now, kind, payload, transit)
+    cpdef link_absent(self, now, c)

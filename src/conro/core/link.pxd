@@ -1,0 +1,22 @@
+# Cython declarations for link.py (the optional compiled build, setup.py).  The .py file
+# is the source and runs as it is on CPython and MicroPython; this only makes the link
+# layer an extension type with C fields.  `up` stays any object (tests drive the machine
+# with stand-ins for the controller); connector numbers are C longs.
+
+cdef class Link:
+    cdef public object up
+    cdef public object p
+    cdef public object rng
+    cdef public object sigs
+    cdef public bytearray b
+    cdef public object h
+    cdef public object t
+    cdef public object queue
+    cdef public object illegal
+
+    cpdef send(self, now, long c, kind, payload, out)
+    cpdef long busy_mask(self) except? -1
+    cpdef on_line(self, now, long c, level, out)
+    cpdef on_frame(self, now, long c, data, out)
+    cpdef on_timer(self, now, long c, token, out)
+    cpdef _fire(self, now, long c, long event, out)

@@ -1,0 +1,39 @@
+# Cython declarations for probing.py (the optional compiled build, setup.py).  The .py
+# file is the source and runs as it is on CPython and MicroPython; these only give the
+# compiled module C types.  Masks of four connectors are C longs; counts that could grow
+# without bound (lost), times (doubles: exactly Python's floats) and everything read by
+# other modules stay as declared here.
+
+cdef class Prober:
+    cdef public object p
+    cdef public long topo
+    cdef public long suspect
+    cdef public object last_ev
+    cdef public double limit
+    cdef public object prior
+    cdef public object misses
+    cdef public object lost
+    cdef public double since
+    cdef public double lossy_gap
+    cdef public double fresh
+    cdef public double any_comm
+    cdef public tuple sigs
+    cdef public object heard
+    cdef public long swapped
+    cdef public long ticks
+    cdef public long alert
+    cdef public long illegal
+    cdef public long _ping
+    cdef public long _cache_mask
+    cdef public object _cache
+
+    cpdef pulse(self, now, long c, sig)
+    cpdef hear(self, long c, sig)
+    cpdef answered(self, now, long c, out)
+    cpdef communicated(self, now, long c)
+    cpdef received(self, now, long c, out)
+    cpdef gone(self, now, long c, out)
+    cpdef tick(self, double now, long busy)
+    cpdef check(self, now, long seen, out)
+    cpdef _step(self, now, long c, long event, out)
+    cpdef _reestimate(self, now)
