@@ -6,9 +6,10 @@
 # buffer view held on them would forbid).
 
 cimport cython
+from conro.core.controller cimport Controller
 from conro.sim.engine cimport Engine
 
-@cython.locals(eng=Engine, cur=list, ctl=list, alive=bytearray, n=cython.long,
+@cython.locals(eng=Engine, ci=Controller, cj=Controller, cur=list, ctl=list, alive=bytearray, n=cython.long,
                npulse=cython.long, kind=cython.long, i=cython.long, c=cython.long,
                q=cython.long, j=cython.long, base=cython.long)
 cpdef long _loop(world, until) except? -1

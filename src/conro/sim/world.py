@@ -460,7 +460,8 @@ def _loop(world: World, until: float) -> int:
             # pulses and the next tick: carried out here, inline (the pulse loop is
             # _pulse written out: calling it costs 6-15 % of a probing run).  Any other
             # action makes it a tick that changed something: the general path.
-            acts = ctl[i].on_tick(t * rate[i])
+            ci = ctl[i]  # (a Controller: typed in the compiled build, world.pxd)
+            acts = ci.on_tick(t * rate[i])
             for act in acts:
                 if act[0] != _PROBE and act[0] != _TIMER:
                     do(i, t, acts)
@@ -482,7 +483,8 @@ def _loop(world: World, until: float) -> int:
                                 continue
                             j = q >> 2
                             npulse += 1
-                            more = ctl[j].on_probe(t * rate[j], q & 3, y[c])
+                            cj = ctl[j]
+                            more = cj.on_probe(t * rate[j], q & 3, y[c])
                             if more:
                                 do(j, t, more)
         elif kind == EV_LINE:
