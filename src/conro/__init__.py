@@ -18,7 +18,46 @@ _LAZY = {
     "Result": "conro.scenario",
 }
 
-__all__ = ["__version__", *_LAZY]
+# The modules the optional compiled build compiles with Cython (setup.py's MODULES, which
+# tests/test_compiled_build.py holds to this list).
+COMPILABLE = (
+    "conro.core.controller",
+    "conro.core.probing",
+    "conro.core.link",
+    "conro.core.wire",
+    "conro.core.negotiation",
+    "conro.core.messages",
+    "conro.core.registry",
+    "conro.core.ports",
+    "conro.sim.engine",
+    "conro.sim.world",
+    "conro.sim.observer",
+)
+
+__all__ = ["__version__", "compiled", *_LAZY]
+
+
+def compiled() -> list[str]:
+    """The modules of COMPILABLE that import compiled here (extension modules built by
+    setup.py), in its order: [] on the pure-Python path.  Nothing is imported but the
+    modules' packages."""
+    from importlib.util import find_spec
+
+    out = []
+    for name in COMPILABLE:
+        spec = find_spec(name)
+        origin = spec.origin if spec is not None else None
+        if origin is not None and not origin.endswith(".py"):
+            out.append(name)
+    return out
+
+
+def build() -> str:
+    """Which build is in use, in words (`conro --version` says it)."""
+    n = len(compiled())
+    if n == 0:
+        return "pure Python"
+    return f"compiled ({n} of {len(COMPILABLE)} modules)"
 
 
 def __getattr__(name: str) -> Any:

@@ -10,7 +10,7 @@ import argparse
 import importlib
 from collections.abc import Callable, Sequence
 
-from conro import __version__
+from conro import __version__, build
 from conro.cli.errors import UsageError, report
 
 DEMO_OUT = "conro-demo"
@@ -50,7 +50,7 @@ def build_parser() -> argparse.ArgumentParser:
         epilog=EPILOG,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    parser.add_argument("--version", action="version", version=f"conro {__version__}")
+    parser.add_argument("--version", action="version", version=f"conro {__version__}, {build()}")
     commands = parser.add_subparsers(dest="command", metavar="COMMAND")
 
     p = commands.add_parser("run", help="run a scenario file (simulator or physics)")

@@ -4,6 +4,8 @@
 # without bound (lost), times (doubles: exactly Python's floats) and everything read by
 # other modules stay as declared here.
 
+cimport cython
+
 cdef class Prober:
     cdef public object p
     cdef public long topo
@@ -27,13 +29,16 @@ cdef class Prober:
     cdef public long _cache_mask
     cdef public object _cache
 
-    cpdef pulse(self, now, long c, sig)
     cpdef hear(self, long c, sig)
     cpdef answered(self, now, long c, out)
     cpdef communicated(self, now, long c)
     cpdef received(self, now, long c, out)
     cpdef gone(self, now, long c, out)
+    @cython.locals(seen=cython.long, mask=cython.long, topo=cython.long, c=cython.long,
+                   limit=cython.double, fresh=cython.double)
     cpdef tick(self, double now, long busy)
+    @cython.locals(before=cython.long, swapped=cython.long, c=cython.long)
     cpdef check(self, now, long seen, out)
+    @cython.locals(bit=cython.long, state=cython.long)
     cpdef _step(self, now, long c, long event, out)
     cpdef _reestimate(self, now)
