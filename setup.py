@@ -69,11 +69,16 @@ class OptionalBuildExt(build_ext):
         except (CCompilerError, CompileError, ExecError, PlatformError) as e:
             _warn(f"cannot build C extensions ({e})")
 
-    def build_extension(self, ext: Extension) -> None:
-        try:
-            super().build_extension(ext)
-        except (CCompilerError, CompileError, ExecError, PlatformError) as e:
-            _warn(f"{ext.name} did not compile ({e})")
+    def build_extensions(self) -> None:
+        # One by one; what fails leaves the list, so that nothing later (the copy into the
+        # source tree of an editable install, the wheel's file list) looks for it.
+        self.check_extensions_list(self.extensions)
+        for ext in list(self.extensions):
+            try:
+                self.build_extension(ext)
+            except (CCompilerError, CompileError, ExecError, PlatformError) as e:
+                _warn(f"{ext.name} did not compile ({e})")
+                self.extensions.remove(ext)
 
 
 def _extensions() -> list[Extension]:

@@ -12,6 +12,7 @@ import os
 import shutil
 import subprocess
 import sys
+from importlib.util import find_spec
 from pathlib import Path
 
 import pytest
@@ -76,6 +77,21 @@ def test_the_build_is_the_one_asked_for():
     elif CI:
         assert got == list(conro.COMPILABLE)
     assert conro.build().startswith("compiled") == bool(got)
+
+
+def test_no_compiled_module_in_the_source_tree_is_older_than_its_source():
+    """An editable install imports the extension module even when its .py file has been
+    edited since: make test rebuilds it first (the Makefile's EXT rule)."""
+    for name in conro.compiled():
+        spec = find_spec(name)
+        assert spec is not None and spec.origin is not None
+        ext = Path(spec.origin)
+        if ext.parent.resolve().is_relative_to(ROOT / "src"):
+            for source in ext.parent.glob(name.rsplit(".", 1)[1] + ".p[yx]*"):
+                assert ext.stat().st_mtime >= source.stat().st_mtime, (
+                    f"{ext.name} is older than {source.name}: run make test "
+                    "(or python setup.py build_ext --inplace) to rebuild it"
+                )
 
 
 @pytest.fixture(scope="module")
