@@ -36,6 +36,7 @@ $(PURE_STAMP): pyproject.toml setup.py $(shell find src/conro -type f -not -name
 	@echo "installing conro pure Python (CONRO_PURE=1) with its test tools into $(PURE)"
 	test -x $(PURE)/bin/python || $(PY) -m venv $(PURE)
 	$(PURE)/bin/pip install --quiet --upgrade pip
+	rm -rf build/lib*  # a compiled wheel's build, whose extension modules it would pack
 	CONRO_PURE=1 $(PURE)/bin/pip install --quiet '.[dev]'
 	touch $(PURE_STAMP)
 
