@@ -1,8 +1,10 @@
 # Cython declarations for probing.py (the optional compiled build, setup.py).  The .py
 # file is the source and runs as it is on CPython and MicroPython; these only give the
-# compiled module C types.  Masks of four connectors are C longs; counts that could grow
-# without bound (lost), times (doubles: exactly Python's floats) and everything read by
-# other modules stay as declared here.
+# compiled module C types.  Connector masks and small counters are C longs; the silence
+# limit and margins are C doubles (the same IEEE doubles as Python's floats); counts that
+# could grow without bound (lost) and the times handed in stay Python objects (but tick's
+# `now`, a C double that is only compared).  pulse stays a def: the controller hands it to
+# the host as a bound method.
 
 cimport cython
 
