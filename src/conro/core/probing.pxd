@@ -1,0 +1,46 @@
+# Cython declarations for probing.py (the optional compiled build, setup.py).  The .py
+# file is the source and runs as it is on CPython and MicroPython; these only give the
+# compiled module C types.  Connector masks and small counters are C longs; the silence
+# limit and margins are C doubles (the same IEEE doubles as Python's floats); counts that
+# could grow without bound (lost) and the times handed in stay Python objects (but tick's
+# `now`, a C double that is only compared).  pulse stays a def: the controller hands it to
+# the host as a bound method.
+
+cimport cython
+
+cdef class Prober:
+    cdef public object p
+    cdef public long topo
+    cdef public long suspect
+    cdef public object last_ev
+    cdef public double limit
+    cdef public object prior
+    cdef public object misses
+    cdef public object lost
+    cdef public double since
+    cdef public double lossy_gap
+    cdef public double fresh
+    cdef public double any_comm
+    cdef public tuple sigs
+    cdef public object heard
+    cdef public long swapped
+    cdef public long ticks
+    cdef public long alert
+    cdef public long illegal
+    cdef public long _ping
+    cdef public long _cache_mask
+    cdef public object _cache
+
+    cpdef hear(self, long c, sig)
+    cpdef answered(self, now, long c, out)
+    cpdef communicated(self, now, long c)
+    cpdef received(self, now, long c, out)
+    cpdef gone(self, now, long c, out)
+    @cython.locals(seen=cython.long, mask=cython.long, topo=cython.long, c=cython.long,
+                   limit=cython.double, fresh=cython.double)
+    cpdef tick(self, double now, long busy)
+    @cython.locals(before=cython.long, swapped=cython.long, c=cython.long)
+    cpdef check(self, now, long seen, out)
+    @cython.locals(bit=cython.long, state=cython.long)
+    cpdef _step(self, now, long c, long event, out)
+    cpdef _reestimate(self, now)
