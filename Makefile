@@ -43,7 +43,7 @@ $(PURE_STAMP): pyproject.toml setup.py $(shell find src/conro -type f -not -name
 $(MPY):
 	npm install --silent --no-audit --no-fund --prefix .mpy $(MPY_PKG)
 
-demo: $(STAMP)
+demo: $(STAMP) $(EXT)
 	$(BIN)/conro demo
 
 test: $(STAMP) $(EXT) $(MPY)
