@@ -5,7 +5,7 @@ import math
 import time
 
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from conro.core import actions as A
@@ -199,19 +199,28 @@ def test_a_starting_loop_is_closed_when_the_runner_gives_the_closer():
     st.sampled_from(["snake:5", "hexapod", "quadruped"]),
     st.lists(st.tuples(st.integers(0, 30), st.integers(0, 1), st.integers(0, 254)), max_size=30),
 )
+@example("quadruped", [(5, 1, 41), (17, 0, 0)])  # a stalled yaw freed by a later motion
 def test_the_poses_agree_with_forward_kinematics(shape, moves):
     cfg = configuration(shape)
     world = make_world(cfg)
     body = world.body
     n = len(world.names)
-    angles = {}
+    lim = MM.joint_range
+    target, accepted = {}, {}  # (module, joint) -> radians: commanded, and last let through
     for k, joint, step in moves:
         i = k % n
-        if body.joint(i, 0.0, joint, step):  # refused motions leave the joint as it was
-            pair = list(angles.get(world.names[i], (0.0, 0.0)))
-            lim = MM.joint_range
-            pair[joint] = math.radians(max(-lim, min(lim, step_to_deg(step))))
-            angles[world.names[i]] = tuple(pair)
+        target[i, joint] = math.radians(max(-lim, min(lim, step_to_deg(step))))
+        if body.joint(i, 0.0, joint, step):
+            accepted[i, joint] = target[i, joint]
+    # a refused joint stays where it was while its servo is stalled, and is at its target
+    # once a later motion freed it
+    angles = {}
+    for (i, joint), want_angle in target.items():
+        if 2 * i + joint in body.stalled:
+            want_angle = accepted.get((i, joint), 0.0)
+        pair = list(angles.get(world.names[i], (0.0, 0.0)))
+        pair[joint] = want_angle
+        angles[world.names[i]] = tuple(pair)
     links = [(x[0], x.male_index, x[2]) for x in cfg.iter_links()]
     want = forward(MM, links, angles, {world.names[0]: flat_pose(MM, 0.0, 0.0)})
     for i, name in enumerate(world.names):
