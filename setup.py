@@ -25,20 +25,12 @@ from setuptools.command.build_ext import build_ext
 from setuptools.errors import CCompilerError, CompileError, ExecError, PlatformError
 
 # The modules compiled: the controller core's hot path (the probing tick and pulse, the
-# handshake, frames, the negotiation) and the simulator's loop and queue.
-MODULES = [
-    "conro.core.controller",
-    "conro.core.probing",
-    "conro.core.link",
-    "conro.core.wire",
-    "conro.core.negotiation",
-    "conro.core.messages",
-    "conro.core.registry",
-    "conro.core.ports",
-    "conro.sim.engine",
-    "conro.sim.world",
-    "conro.sim.observer",
-]
+# handshake, frames, the negotiation) and the simulator's loop and queue.  One list, the
+# package's own (conro/__init__.py imports nothing heavy, as pyproject's version read does).
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "src"))
+from conro import COMPILABLE  # noqa: E402
+
+MODULES = list(COMPILABLE)
 
 # Results must be the same bytes as the pure path's: Python's semantics for division,
 # modulo and indexing (Cython's defaults, spelled out), annotations not read as C types

@@ -63,7 +63,10 @@ def test_setup_compiles_the_modules_conro_lists():
         for node in tree.body
         if isinstance(node, ast.Assign) and getattr(node.targets[0], "id", None) == "MODULES"
     ]
-    assert tuple(ast.literal_eval(modules)) == conro.COMPILABLE
+    # setup.py compiles the package's own list, not a copy of it
+    assert ast.unparse(modules) == "list(COMPILABLE)"
+    imports = [n for n in tree.body if isinstance(n, ast.ImportFrom) and n.module == "conro"]
+    assert [a.name for n in imports for a in n.names] == ["COMPILABLE"]
     for name in conro.COMPILABLE:
         assert (ROOT / "src" / (name.replace(".", "/") + ".py")).is_file()
 

@@ -5,7 +5,7 @@ step that waits for every outcome, and the docking loop on the receiver's readin
 from types import SimpleNamespace
 
 import pytest
-from hypothesis import given
+from hypothesis import example, given
 from hypothesis import strategies as st
 
 from conro.core import actions as A
@@ -97,6 +97,7 @@ def test_a_ramp_moves_one_whole_step_at_a_time_and_ends_on_its_targets():
     st.floats(0.0, 5.0),
     st.floats(-1.0, 6.0),
 )
+@example(127, 127, 1.0, 0.0)  # nothing to turn: it still ends at its end
 def test_a_ramp_joins_late_and_always_ends_on_its_targets(p1, y1, over, late):
     ctl = Ctl()
     ramp = Ramp(ctl)
@@ -334,3 +335,31 @@ def test_another_task_agreed_supersedes_the_plan_everywhere():
     assert out == []  # nothing of a plan's own here
     actor.on_ramp_timer(0.6, actor.ramp.token, out)
     assert out == [] and actor.ctl.sent == []  # no more steps, no outcome
+
+
+def test_a_module_acting_or_letting_go_for_a_superseded_plan_drops_it():
+    # a dock carried out for an origin one hop back: no outcome once superseded
+    actor = Plan(Ctl(0b0001))
+    actor.on_plan(0.0, B, 0, DO_DOCK, F, (0, 0), (0, 0), [])
+    assert actor.acting is not None
+    actor.abandon(0.5, [])
+    actor.docked(1.0, F, True, out := [])
+    assert out == [] and actor.ctl.sent == []
+    # an undock confirmed first: it lets go no more
+    cutter = Plan(Ctl())
+    cutter.on_plan(0.0, B, 0, DO_UNDOCK, B, (0, 0), (0, 0), [])
+    assert cutter.letting_go == B
+    cutter.abandon(0.5, [])
+    cutter.delivered(0.6, B, K_PLAN_DONE, out := [])
+    assert out == []
+
+
+def test_a_motion_timer_that_lands_a_hair_before_the_start_moves_at_once():
+    ramp = Ramp(Ctl())
+    out = []
+    ramp.run(0.0, 1.0, 2.0, 137, 127, lambda now, out: None, out)
+    (key,) = [a for op, a, b in out if op == A.TIMER]
+    out = []
+    ramp.on_timer(1.0 - 1e-12, key_token(key), out)  # float rounding of the start
+    assert (A.JOINT, PITCH, 127) not in out  # no re-arm for the last picosecond:
+    assert [op for op, _, _ in out] == [A.TIMER] and out[0][2] > 0.1  # the next step's wait

@@ -151,6 +151,18 @@ def test_a_stalled_servo_keeps_its_target_and_goes_there_once_the_way_is_free():
     assert math.degrees(body.angles[2 * 4 + YAW]) == pytest.approx(20, abs=0.5)
 
 
+def test_a_stalled_servo_goes_on_when_a_cut_takes_the_obstacle_away():
+    world = make_world("snake:6")
+    body = world.body
+    for name in ("m1", "m2", "m3", "m4"):
+        command(world, name, YAW, deg_to_step(65))
+    command(world, "m5", YAW, deg_to_step(65), t=1.0)  # stalls against the head
+    assert body.angles[2 * 4 + YAW] == 0.0
+    schedule(world, 1.5, "detach", "m1.f-m2.b")  # the head leaves the piece
+    world.run(1.6)
+    assert math.degrees(body.angles[2 * 4 + YAW]) == pytest.approx(65, abs=0.5)
+
+
 def test_a_split_keeps_every_pose_and_each_part_moves_on_its_own():
     world = make_world("snake:6")
     for name in world.names:

@@ -64,6 +64,11 @@ class Ramp:
         dy = self.y1 - self.y0
         n = abs(dp) if abs(dp) > abs(dy) else abs(dy)  # whole steps of the longer move
         span = self.end - self.start
+        if n == 0 and now < self.end - 1e-9:
+            # nothing to turn: there already, but the motion ends at its end, as its
+            # fellows' do (the origin hears of it then)
+            out.append((TIMER, key, self.end - now))
+            return
         if n == 0 or span <= 0 or now >= self.end:
             k = n
         else:

@@ -231,9 +231,8 @@ class Plan:
         self.letting_go = -1
         if self.steps:
             out.append((NOTE, "plan_superseded", self.index))
-            self.steps = ()
+            self.steps = ()  # its deadline finds no plan: stale
             self.index = -1
-            self.token = next_token(self.token)  # its deadline is stale
 
     def on_timer(self, now, token, out):
         """The current step's deadline (STEP_DUE): never confirmed, the plan ends."""
