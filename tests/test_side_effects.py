@@ -11,6 +11,7 @@ from pathlib import Path
 import pytest
 
 from conro.sim.build import make_world
+from conro.sim.world import World
 
 SRC = Path(__file__).resolve().parent.parent / "src"
 
@@ -74,7 +75,10 @@ def test_a_run_leaves_what_someone_froze_frozen():
         gc.unfreeze()
 
 
-def test_what_a_run_made_is_left_to_the_oldest_generation():
+def test_what_a_run_made_is_left_to_the_oldest_generation(monkeypatch):
+    # Every tick an event (a robot with nothing to do folds all its ticks, sim/world.py,
+    # and its queue would be empty).
+    monkeypatch.setattr(World, "fold_quiet", False)
     world = make_world("quadruped", seed=1)
     was = gc.isenabled()
     gc.disable()  # no collection in between: where the run left things is what is seen

@@ -25,6 +25,9 @@ from .model import ModuleModel
 
 class PhysicsWorld(World):
     body: MujocoBody
+    # MuJoCo's step, not the events, is the cost here (and the loop runs once a control
+    # period): every tick stays an event of its own.
+    fold_quiet = False
 
     def __init__(
         self,

@@ -17,7 +17,11 @@ def natural(names: Iterable[str]) -> list[str]:
 
 def module_list(names: Iterable[str], most: int = 8) -> str:
     """'m1 m2 m3', or 'm1 … m10 (10)' when there are more than `most` names."""
-    names = natural(names)
+    names = list(names)
     if len(names) <= most:
-        return " ".join(names)
-    return f"{names[0]} … {names[-1]} ({len(names)})"
+        return " ".join(natural(names))
+    # The ends only: a sort would keep a key list per name alive at once, and a hundred
+    # thousand of them start a full collection of everything the run made (1.8 s).
+    first = min(names, key=natural_key)
+    last = max(reversed(names), key=natural_key)  # of equal keys, the last (as sorted)
+    return f"{first} … {last} ({len(names)})"

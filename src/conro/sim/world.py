@@ -86,6 +86,9 @@ class World:
     # Buckets of the event queue per probing tick (engine.py); 0: one bucket, a plain
     # binary heap (the reference the tests compare the calendar queue with).
     buckets_per_tick = 32
+    # Quiet probing folded into the host (the fold's functions below _loop); False: every
+    # tick and pulse is an event of its own (the reference the tests compare the fold with).
+    fold_quiet = True
 
     def __init__(
         self,
@@ -130,16 +133,37 @@ class World:
         # handshake edges of this instant, not yet delivered: (port, level)
         self._edges: deque[tuple[int, int]] = deque()
         self._draining = False
-        self.events = 0  # heap events processed
-        self.pulses = 0  # probing pulses delivered (synchronously, not through the heap)
+        self._events = 0  # heap events processed (and folded ticks: `events`)
+        self._pulses = 0  # probing pulses delivered (synchronously, not through the heap)
+        # The fold (see _fold_tick): per module, whether its ticks are folded, the time of
+        # its next and of its latest folded tick, its tick spacing in global time, its
+        # live neighbours when it was folded, and the connectors its latest tick pulsed.
+        drift = params.drift_ppm * 1e-6
+        gap = params.tick * (1.0 + drift) / (1.0 - drift) * (1.0 + 1e-9)
+        floor = params.silence_limit(params.misses_needed(params.loss))
+        # Folding is exact only if a neighbour's pulses, one spacing apart, are never
+        # silence to the receiver nor a gap that loss made (probing.py).
+        self.fold = self.fold_quiet and gap < floor and gap < params.lossy_gap * params.tick
+        self.folded = bytearray()
+        self.fnext = array("d")
+        self.flast = array("d")
+        self.fstep = array("d")
+        self.fpeers = bytearray()
+        self.pulsed = bytearray()
+        self.nfolded = 0
+        self.folds = 0  # ticks that folded the ticks after them
         # Modules boot at random moments within one pulse spacing, as after power-up.
         self.boot_spread = params.tick if boot_spread is None else boot_spread
         self.body: Body = KinematicBody() if body is None else body
         self.body.bind(self)
-        for name in modules:
-            self._new_module(name, 0.0, start=True)
-        for link in links:
-            self._attach(*link, how="start")
+        # Millions of acyclic objects: the collector would rescan them at every burst
+        # (a second of 2 at 100,000 modules); what was built is aged as after run().
+        with gc_paused():
+            for name in modules:
+                self._new_module(name, 0.0, start=True)
+            for link in links:
+                self._attach(*link, how="start")
+            _age_young_objects()
         self.body.built()
 
     # -- building ----------------------------------------------------------------------
@@ -159,6 +183,12 @@ class World:
         self.alive.append(1)
         self.present.append(1)
         self.sent_by.append(0)
+        self.folded.append(0)
+        self.fnext.append(0.0)
+        self.flast.append(0.0)
+        self.fstep.append(0.0)
+        self.fpeers.append(0)
+        self.pulsed.append(0)
         self.engine.at(t + self.rng.uniform(0.0, self.boot_spread), EV_BOOT, i)
         return i
 
@@ -175,10 +205,16 @@ class World:
                 return  # already there (the modules docked it themselves)
             raise ValueError(f"connector already linked: {a}-{b}")
         self.body.attach(*((pa, pb) if ca else (pb, pa)), how)
+        t = self.engine.now
+        if self.nfolded:
+            _unfold_port(self, pa, t)
+            _unfold_port(self, pb, t)
         self.peer[pa] = pb
         self.peer[pb] = pa
+        # Neither end's latest tick pulsed the other (the link was not there yet).
+        self.pulsed[pa >> 2] &= ~(1 << (pa & 3))
+        self.pulsed[pb >> 2] &= ~(1 << (pb & 3))
         # A line that is already High is seen by the new neighbour at once.
-        t = self.engine.now
         for src, dst in ((pa, pb), (pb, pa)):
             if self.out_level[src]:
                 self.engine.at(t + self.p.bit, EV_LINE, dst >> 2, dst & 3, 1)
@@ -188,9 +224,12 @@ class World:
         if pb < 0:
             return
         self.body.detach(*((pa, pb) if pa & 3 else (pb, pa)))
+        t = self.engine.now
+        if self.nfolded:
+            _unfold_port(self, pa, t)
+            _unfold_port(self, pb, t)
         self.peer[pa] = -1
         self.peer[pb] = -1
-        t = self.engine.now
         for src, dst in ((pa, pb), (pb, pa)):
             if self.out_level[src]:  # the far line reads Low once the link is gone
                 self.engine.at(t + self.p.bit, EV_LINE, dst >> 2, dst & 3, 0)
@@ -228,6 +267,8 @@ class World:
         obs = self.obs
         if what in _TOPOLOGY and self.before_change is not None:
             self.before_change(self, t)
+        if self.nfolded:
+            self._unfold_for(t, what, arg)
         if what == "call":
             arg(self, t)
             return
@@ -269,10 +310,12 @@ class World:
             name, task = arg
             i = self.index[name]
             if self.alive[i]:
+                _prepare(self, i, t)
                 self._do(i, t, self.ctl[i].on_task(self.local_time(i, t), task))
         elif what == "send":
             name, c, payload = arg
             i = self.index[name]
+            _prepare(self, i, t)
             self._do(i, t, self.ctl[i].send(self.local_time(i, t), c, payload))
         else:
             raise ValueError(f"unknown world event {what!r}")
@@ -383,6 +426,7 @@ class World:
                 q, level = edges.popleft()
                 j = q >> 2
                 if self.alive[j]:
+                    _prepare(self, j, t)
                     more = self.ctl[j].on_line(t * self.rate[j], q & 3, level)
                     if more:
                         self._do(j, t, more)
@@ -395,6 +439,9 @@ class World:
         alive = self.alive
         base = i * 4
         loss = self.loss
+        self.pulsed[i] = mask
+        if mask != 15 and self.nfolded:
+            _unfold_unpulsed(self, i, t, mask)
         for c in range(4):
             if mask >> c & 1:
                 q = peer[base + c]
@@ -406,10 +453,55 @@ class World:
                 if loss and self.rng.random() < loss:
                     self.pulses_lost += 1
                     continue
-                self.pulses += 1
+                self._pulses += 1
                 acts = self.ctl[j].on_probe(t * self.rate[j], q & 3, sigs[c])
+                if self.folded[j]:
+                    _pulsed_folded(self, j, q & 3, t)
                 if acts:
                     self._do(j, t, acts)
+
+    # -- the fold's bookkeeping outside the loop --------------------------------------------
+    def _unfold_for(self, t: float, what: str, arg: Any) -> None:
+        """Before a scenario event: make real the ticks it could make other than quiet (a
+        link made or cut makes both ends' ticks real, in _attach and _detach_port)."""
+        if what == "call":  # an observer may look at any module's evidence
+            self.sync()
+        elif what == "remove" or what == "fail":
+            i = self.index[arg]
+            _unfold_port(self, i * 4, t)
+            for c in range(4):  # a dead module's neighbours will hear it fall silent
+                q = self.peer[i * 4 + c]
+                if q >= 0:
+                    _unfold_port(self, q, t)
+        elif what == "loss" and arg:  # pulses draw from the world's generator: all real
+            for k in range(len(self.folded)):
+                if self.folded[k]:
+                    _unfold(self, k, t)
+
+    def sync(self) -> None:
+        """Bring what the fold leaves pending up to now: the evidence every folded
+        module's pulses gave its neighbours, and the counts of events and pulses (the
+        modules stay folded).  Anything that reads a prober's evidence from outside a
+        controller's own events calls this first (`events` and `pulses` do)."""
+        t = self.engine.now
+        folded = self.folded
+        if not self.nfolded:
+            return
+        for k in range(len(folded)):
+            if folded[k]:
+                _spread(self, k, _advance(self, k, t))
+
+    @property
+    def events(self) -> int:
+        """Heap events processed, folded ticks included (as if each had been one)."""
+        self.sync()
+        return self._events
+
+    @property
+    def pulses(self) -> int:
+        """Probing pulses delivered, folded ones included."""
+        self.sync()
+        return self._pulses
 
     # -- the loop ------------------------------------------------------------------------
     def run(self, until: float) -> int:
@@ -452,6 +544,9 @@ def _loop(world: World, until: float) -> int:
     peer = world.peer
     do = world._do
     rnd = world.rng.random
+    folded = world.folded
+    pulsed = world.pulsed
+    fold = world.fold
     n = 0
     npulse = 0
     while (cur or eng.refill()) and cur[0][0] <= until:
@@ -461,6 +556,11 @@ def _loop(world: World, until: float) -> int:
         if kind == EV_TIMER:
             if not alive[i]:
                 continue
+            if fold:
+                # Whatever a controller is handed may read its evidence: the pulses its
+                # folded neighbours gave it first; and a folded module ticks for real
+                # again from here on.
+                _prepare(world, i, t)
             if a != TICK:
                 do(i, t, ctl[i].on_timer(t * rate[i], a))
                 continue
@@ -472,13 +572,22 @@ def _loop(world: World, until: float) -> int:
             acts = ci.on_tick(t * rate[i])
             for act in acts:
                 if act[0] != _PROBE and act[0] != _TIMER:
+                    pulsed[i] = 0  # (_pulse records what it pulses)
                     do(i, t, acts)
+                    if fold and pulsed[i] != 15 and world.nfolded:
+                        _unfold_unpulsed(world, i, t, pulsed[i])
                     break
             else:
+                mask = 0
                 for op, x, y in acts:
                     if op == _TIMER:
-                        eng.at(t + y / rate[i], EV_TIMER, i, x)
+                        step = y / rate[i]
+                        # A quiet tick: fold the ticks that follow, until an event of
+                        # the module's own (or a neighbour's silence) makes them real.
+                        if not (fold and mask == 15 and _fold_tick(world, i, ci, t, step)):
+                            eng.at(t + step, EV_TIMER, i, x)
                         continue
+                    mask = x
                     base = i * 4
                     loss = world.loss
                     for c in (0, 1, 2, 3):
@@ -493,33 +602,183 @@ def _loop(world: World, until: float) -> int:
                             npulse += 1
                             cj = ctl[j]
                             more = cj.on_probe(t * rate[j], q & 3, y[c])
+                            if folded[j]:
+                                _pulsed_folded(world, j, q & 3, t)
                             if more:
                                 do(j, t, more)
+                if fold:
+                    pulsed[i] = mask
+                    if mask != 15 and world.nfolded:
+                        _unfold_unpulsed(world, i, t, mask)
         elif kind == EV_LINE:
             if alive[i]:
+                if fold:
+                    _prepare(world, i, t)
                 do(i, t, ctl[i].on_line(t * rate[i], a, b))
         elif kind == EV_FRAME:
             src, data = b
             # The frame is lost if the link broke (or the receiver died) in flight.
             if alive[i] and peer[src] == i * 4 + a:
                 world.obs.frame_arrived(t, i, a, data)
+                if fold:
+                    _prepare(world, i, t)
                 do(i, t, ctl[i].on_frame(t * rate[i], a, data))
         elif kind == EV_DOCK:
             if alive[i]:
+                if fold:
+                    _prepare(world, i, t)
                 do(i, t, ctl[i].on_dock(t * rate[i], a, b))
         elif kind == EV_SENSE:
             if alive[i]:
                 reading = world.body.sense(i, a)
                 world.obs.note(t, i, "sensed", (a, reading))
+                if fold:
+                    _prepare(world, i, t)
                 do(i, t, ctl[i].on_sense(t * rate[i], a, reading))
         elif kind == EV_BOOT:
             if alive[i]:
                 world.obs.note(t, i, "boot", None)
+                if fold:
+                    _prepare(world, i, t)
                 do(i, t, ctl[i].start(t * rate[i]))
         else:
             world._apply(t, a, b)
     if eng.now < until:
         eng.now = until
-    world.events += n
-    world.pulses += npulse
+    world._events += n
+    world._pulses += npulse
     return n
+
+
+# -- quiet probing, folded -------------------------------------------------------------------
+#
+# Most of a big robot's events are probing ticks that change nothing: a settled module
+# with every neighbour heard, no handshake and no recent frame pulses all four connectors
+# and arms its next tick, and each pulse only sets one number in a neighbour's prober (the
+# time of its latest evidence on that connector).  Such a module's ticks are folded: no
+# heap event, no pulse call.  The host keeps its tick schedule (the time of its next tick
+# and its spacing: the same float additions as the events would have made) and, before
+# anything reads a neighbour's evidence (a controller is handed an event, a world event,
+# sync()), writes there the time of its latest folded pulse.  Folding lasts until the
+# module is handed an event of its own (it then ticks for real from its next tick on), a
+# link of its is made or cut, a neighbour dies or stops pulsing it, or a neighbour's
+# pulse says something new; under loss nothing is folded (pulses draw from the world's
+# generator).  The results and traces are the same bytes as with every tick an event
+# (World.fold_quiet = False; tests/test_fold.py), and so are the counts of events and
+# pulses (`events`, `pulses`).
+
+
+def _fold_tick(world: World, i: int, ci: Controller, t: float, step: float) -> bool:
+    """Module i's tick at t pulsed all four connectors and changed nothing: fold the
+    ticks that follow if they cannot change anything either (True), until unfolded."""
+    pr = ci.prober
+    if pr.suspect or pr.alert or pr.swapped or pr.ticks <= world.p.settle_ticks:
+        return False
+    if world.loss:
+        return False
+    peer = world.peer
+    alive = world.alive
+    folded = world.folded
+    pulsed = world.pulsed
+    live = 0
+    n = 0
+    for c in range(4):
+        q = peer[i * 4 + c]
+        if q >= 0 and alive[q >> 2]:
+            k = q >> 2
+            # Its evidence on c must come one spacing apart: from a neighbour that is
+            # folded too, or one that pulsed c at its latest tick (it will at its next,
+            # or unfold this one).
+            if not folded[k] and not pulsed[k] >> (q & 3) & 1:
+                return False
+            live |= 1 << c
+            n += 1
+    if live != pr.topo:  # nothing may appear or go silent
+        return False
+    folded[i] = 1
+    world.nfolded += 1
+    world.folds += 1
+    world.fnext[i] = t + step
+    world.flast[i] = t
+    world.fstep[i] = step
+    world.fpeers[i] = n
+    return True
+
+
+def _advance(world: World, k: int, t: float) -> float:
+    """Folded module k's ticks up to and including time t, counted as the events and
+    pulses they stand for; returns the time of the latest (or of the tick that folded)."""
+    nxt = world.fnext[k]
+    if nxt > t:
+        return world.flast[k]
+    step = world.fstep[k]
+    last = nxt
+    n = 0
+    while nxt <= t:
+        last = nxt
+        nxt += step  # the very addition the tick's TIMER makes (t + tick / rate)
+        n += 1
+    world.fnext[k] = nxt
+    world.flast[k] = last
+    world._events += n
+    world._pulses += n * world.fpeers[k]
+    return last
+
+
+def _spread(world: World, k: int, last: float) -> None:
+    """Folded module k's latest pulse, at `last`, as its neighbours' evidence."""
+    peer = world.peer
+    alive = world.alive
+    for c in range(4):
+        q = peer[k * 4 + c]
+        if q >= 0 and alive[q >> 2]:
+            j = q >> 2
+            world.ctl[j].prober.last_ev[q & 3] = last * world.rate[j]
+
+
+def _unfold(world: World, k: int, t: float) -> None:
+    """Module k ticks for real again from its first tick after t."""
+    _spread(world, k, _advance(world, k, t))
+    world.folded[k] = 0
+    world.nfolded -= 1
+    world.engine.at(world.fnext[k], EV_TIMER, k, TICK)
+
+
+def _unfold_port(world: World, port: int, t: float) -> None:
+    """_unfold for the module of a port, if it is folded."""
+    if world.folded[port >> 2]:
+        _unfold(world, port >> 2, t)
+
+
+def _prepare(world: World, j: int, t: float) -> None:
+    """Module j is handed an event at t: it ticks for real again, and its evidence from
+    folded neighbours is brought up to t."""
+    if world.folded[j]:
+        _unfold(world, j, t)
+    if not world.nfolded:
+        return
+    peer = world.peer
+    folded = world.folded
+    for c in range(4):
+        q = peer[j * 4 + c]
+        if q >= 0 and folded[q >> 2]:
+            world.ctl[j].prober.last_ev[c] = _advance(world, q >> 2, t) * world.rate[j]
+
+
+def _pulsed_folded(world: World, j: int, c: int, t: float) -> None:
+    """A real pulse reached folded module j on c: if it said something new (a new
+    signature, or a neighbour on a connector j held inactive), j's next tick is real."""
+    pr = world.ctl[j].prober
+    if pr.alert or not pr.topo >> c & 1:
+        _unfold(world, j, t)
+
+
+def _unfold_unpulsed(world: World, i: int, t: float, mask: int) -> None:
+    """Module i's tick at t pulsed only `mask`: its folded neighbours on the others will
+    not hear it one spacing on, so they tick for real."""
+    peer = world.peer
+    for c in range(4):
+        if not mask >> c & 1:
+            q = peer[i * 4 + c]
+            if q >= 0:
+                _unfold_port(world, q, t)
