@@ -17,6 +17,7 @@ from conro.cli.errors import UsageError
 from conro.cli.files import write_atomic
 from conro.cli.progress import progress_bar
 from conro.cli.scenarios import shipped
+from conro.model._bulk import gc_paused
 from conro.physics import VIDEO_FORMATS
 from conro.physics.errors import PhysicsError, RenderError
 from conro.present.names import module_list
@@ -114,6 +115,14 @@ def run(args: argparse.Namespace) -> int:
             )
         except (RenderError, PhysicsError) as e:  # cannot render, or a NaN
             raise UsageError(str(e)) from None
+    # What follows makes many acyclic objects (a big robot's tables and result file):
+    # with the collector on, each full collection would rescan the whole world.
+    with gc_paused():
+        return _outputs(args, result, console)
+
+
+def _outputs(args: argparse.Namespace, result: Result, console: Console) -> int:
+    """The summary table, then every file asked for; the exit code."""
     summary(result, console)
     if args.out:
         write_atomic(args.out, result.to_json())

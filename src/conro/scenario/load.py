@@ -23,6 +23,7 @@ from ..core.rules import RuleTable
 from ..core.tasks import make_task, task_code
 from ..kinematics.infrared import Infrared
 from ..model import Configuration, ConfigurationError, configuration, parse_link
+from ..model._bulk import gc_paused
 from ..model.shapes import seeded
 from ..plan.steps import Approach, Dock, Motion, Pose, Step, Target, Undock
 from ..rules import RulesError, default_rules, load_rules
@@ -134,7 +135,8 @@ def _json(where: str, text: str) -> Any:
 
 
 def load_scenario(source: Source) -> Loaded:
-    where, base, data = _source(source)
+    with gc_paused():  # a big robot's file parses to millions of acyclic objects
+        where, base, data = _source(source)
     try:
         if isinstance(data.get("robot"), dict):  # report the explicit form's own errors
             Robot.model_validate(data["robot"])

@@ -10,6 +10,7 @@ import numpy.typing as npt
 
 from ..core.registry import kind_name
 from ..core.rules import RuleTable
+from ..model._bulk import gc_paused
 from ..plan.search import loop_closer
 from ..sim.build import link_ports
 from ..sim.kinematic import KinematicBody
@@ -230,14 +231,17 @@ def run_scenario(
             world.run(until * k / STEPS)
             if progress is not None:
                 progress(world.engine.now, until)
-        epochs = log.finish(until)
+        world.sync()  # what the fold left pending (sim/world.py), before anyone reads it
+        with gc_paused():  # its records are many and acyclic (the world's are aged)
+            epochs = log.finish(until)
     except BaseException:
         if recorder is not None:
             recorder.abandon()
         raise
     if recorder is not None:
         recorder.write()
-    result = Result(loaded, world, epochs, checks, physics)
+    with gc_paused():
+        result = Result(loaded, world, epochs, checks, physics)
     result.stills = {} if recorder is None else recorder.stills
     return result
 
