@@ -15,7 +15,7 @@ total) and CPU µs of the loop per message; peak resident memory of the whole pr
 (`getrusage` of the child, `ru_maxrss`) per module; and whether the robot agreed on one
 gait (`ok`), and when (`agreed`: the simulated time the last module agreed).
 
-The child is `conro.cli.main.main(["run", FILE, "--out", RESULT])`, the `conro run`
+The child is `conro.cli.main.entry(["run", FILE, "--out", RESULT])`, the `conro run`
 command itself; this script only wraps its `load_scenario` and `run_scenario` to time
 them and to read the world's event counters.
 
@@ -71,7 +71,7 @@ def child(scenario, result, stats, profile=None):
     import resource
 
     import conro.cli.run as cli_run
-    from conro.cli.main import main as conro_main
+    from conro.cli.main import entry as conro_main
 
     times = {}
     load, run = cli_run.load_scenario, cli_run.run_scenario

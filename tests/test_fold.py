@@ -57,3 +57,13 @@ def test_random_lossless_storms_give_the_same_bytes_folded(seed):
 @given(st.integers(0, 10**6))
 def test_random_storms_give_the_same_bytes_folded(seed):
     _same(as_scenario(make_storm(seed, max_modules=60)))
+
+
+def test_counts_read_twice_are_the_same_and_a_sync_after_a_sync_does_nothing():
+    r = run_scenario({"name": "s", "robot": "snake:6", "until": 5.0}, physics=False)
+    w = r.world
+    assert w.nfolded > 0  # a robot with nothing to do folds every module
+    first = (w.events, w.pulses)
+    ev = [bytes(c.prober.last_ev) for c in w.ctl]
+    w.sync()
+    assert (w.events, w.pulses) == first and [bytes(c.prober.last_ev) for c in w.ctl] == ev

@@ -127,3 +127,19 @@ def test_mujoco_imported_first_without_a_backend_is_told_how_to_choose_one(tmp_p
     run = _headless_run(tmp_path, code)
     assert "set MUJOCO_GL=egl (or osmesa) before mujoco is first imported" in run.stdout
     assert not (tmp_path / "v.gif").exists()
+
+
+def test_the_conro_command_leaves_what_is_left_to_the_end_of_the_process(tmp_path):
+    """`conro` (cli.main.entry, pyproject's script) hands what is left to the collector's
+    permanent generation, so that the interpreter's last collection skips a big robot's
+    world; main() itself, for callers whose process goes on, leaves the collector alone."""
+    text = (SRC.parent / "pyproject.toml").read_text()
+    assert 'conro = "conro.cli.main:entry"' in text
+    code = (
+        "import gc\n"
+        "from conro.cli.main import entry, main\n"
+        "assert main(['--version']) == 0 and gc.get_freeze_count() == 0\n"
+        "assert entry(['--version']) == 0 and gc.get_freeze_count() > 0\n"
+    )
+    run = _headless_run(tmp_path, code)
+    assert run.returncode == 0, run.stderr

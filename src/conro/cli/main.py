@@ -7,6 +7,7 @@ MuJoCo or matplotlib.
 """
 
 import argparse
+import gc
 import importlib
 from collections.abc import Callable, Sequence
 
@@ -151,5 +152,17 @@ def main(argv: Sequence[str] | None = None) -> int:
         return report(str(e))
 
 
+def entry(argv: Sequence[str] | None = None) -> int:
+    """The `conro` command itself: main(), then an exit that does not tear down the run.
+    What is left when the process ends (a big robot's world: millions of objects, tied
+    to its observer in a cycle) is handed to the collector's permanent generation, which
+    the interpreter's last collection skips: it would traverse it all (2.6 s at 100,000
+    modules, 9 s at 300,000) only for the process to end.  Callers of main() in a
+    process that goes on keep the collector as it was."""
+    code = main(argv)
+    gc.freeze()
+    return code
+
+
 if __name__ == "__main__":
-    raise SystemExit(main())
+    raise SystemExit(entry())

@@ -152,6 +152,8 @@ class World:
         self.pulsed = bytearray()
         self.nfolded = 0
         self.folds = 0  # ticks that folded the ticks after them
+        self.unfolds = 0  # folded modules made to tick for real again
+        self._synced = (-1.0, 0, 0)  # (time, folds, unfolds) of the latest sync()
         # Modules boot at random moments within one pulse spacing, as after power-up.
         self.boot_spread = params.tick if boot_spread is None else boot_spread
         self.body: Body = KinematicBody() if body is None else body
@@ -485,8 +487,10 @@ class World:
         controller's own events calls this first (`events` and `pulses` do)."""
         t = self.engine.now
         folded = self.folded
-        if not self.nfolded:
+        mark = (t, self.folds, self.unfolds)
+        if not self.nfolded or mark == self._synced:  # (nothing new since the last)
             return
+        self._synced = mark
         for k in range(len(folded)):
             if folded[k]:
                 _spread(self, k, _advance(self, k, t))
@@ -741,6 +745,7 @@ def _unfold(world: World, k: int, t: float) -> None:
     _spread(world, k, _advance(world, k, t))
     world.folded[k] = 0
     world.nfolded -= 1
+    world.unfolds += 1
     world.engine.at(world.fnext[k], EV_TIMER, k, TICK)
 
 
