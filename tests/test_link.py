@@ -7,6 +7,7 @@ from conro.core import actions as A
 from conro.core.controller import Controller
 from conro.core.params import LinkParams
 from conro.core.ports import F, L
+from conro.core.registry import TICK_KEY
 from conro.core.wire import MAX_FRAME, OVERHEAD, decode_frame, encode_frame
 from conro.sim.build import make_world
 from conro.sim.observer import Observer
@@ -119,3 +120,23 @@ def test_a_single_flipped_bit_is_caught(payload, bit):
     frame = bytearray(encode_frame(2, 1, payload, 0, 0x1234))
     frame[len(frame) // 2] ^= 1 << bit
     assert decode_frame(bytes(frame)) is None
+
+
+def test_a_timer_is_armed_until_its_connector_replaces_it():
+    """Controller.timer_armed (a host drops timers that are not, sim/world.py): the send's
+    T1 is armed through the handshake, and stale once the frame is delivered; a slot the
+    link does not own says True."""
+    ctl = Controller(1, PARAMS)
+    ctl.prober.ticks = PARAMS.settle_ticks + 1
+    acts = ctl.send(0.0, F, b"x")
+    (t1,) = [key for op, key, _ in acts if op == A.TIMER]
+    assert ctl.timer_armed(t1)
+    more = ctl.on_line(0.001, F, 1)  # the answer: the frame goes out
+    armed = [key for op, key, _ in more if op == A.TIMER] or [t1]  # a deadline, or T1's
+    assert [op for op, _, _ in more if op == A.SEND] and ctl.timer_armed(armed[0])
+    ctl.on_line(0.5, F, 0)  # the receiver's line falls after the last byte: delivered
+    assert ctl.link.busy_mask() == 0
+    assert not ctl.timer_armed(t1) and not ctl.timer_armed(armed[0])
+    assert ctl.on_timer(0.6, t1) == []  # what makes dropping it exact
+    assert Controller(1, PARAMS).timer_armed(t1)  # no link yet: not told apart
+    assert ctl.timer_armed(TICK_KEY)

@@ -29,6 +29,7 @@ cdef class Controller:
     cpdef start(self, now)
     cpdef on_tick(self, now)
     cpdef on_timer(self, now, key)
+    cpdef bint timer_armed(self, key) except -1
     cpdef on_line(self, now, c, level)
     cpdef on_frame(self, now, c, data)
     cpdef _tick_changed(self, now, seen, acts)

@@ -169,6 +169,16 @@ class Controller:
             self.plan.on_ramp_timer(now, token, out)
         return out
 
+    def timer_armed(self, key):
+        """Whether timer `key` is still the one armed in its slot: a host may drop a timer
+        that is not, since on_timer would do nothing with it.  Only the link's timers are
+        told apart (a handshake that succeeds replaces two or three); the others, and a
+        link timer before the link exists, say True."""
+        slot = key_slot(key)
+        if slot < SLOT_PROBE and self.link is not None:
+            return self.link.armed(slot, key_token(key))
+        return True
+
     def on_line(self, now, c, level):
         """The neighbour's handshake line on c changed (link.py)."""
         out = self._out = []

@@ -19,4 +19,5 @@ cdef class Link:
     cpdef on_line(self, now, long c, level, out)
     cpdef on_frame(self, now, long c, data, out)
     cpdef on_timer(self, now, long c, token, out)
+    cpdef bint armed(self, long c, token) except -1
     cpdef _fire(self, now, long c, long event, out)

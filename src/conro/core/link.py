@@ -208,8 +208,13 @@ class Link:
 
     def on_timer(self, now, c, token, out):
         """Connector c's timer with `token` fired; one it has since replaced is ignored."""
-        if token == self.h[c]:
+        if self.armed(c, token):
             self._fire(now, c, TIMER_DUE, out)
+
+    def armed(self, c, token):
+        """Whether the timer with `token` is connector c's current one (on_timer acts on
+        it); a replaced one is not."""
+        return token == self.h[c]
 
     # -- the machine -------------------------------------------------------------------------
     def _fire(self, now, c, event, out):

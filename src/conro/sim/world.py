@@ -560,19 +560,23 @@ def _loop(world: World, until: float) -> int:
         if kind == EV_TIMER:
             if not alive[i]:
                 continue
+            ci = ctl[i]  # (a Controller: typed in the compiled build, world.pxd)
             if fold:
+                if a != TICK and not ci.timer_armed(a):
+                    # A timer its module has replaced (without loss, every handshake
+                    # timer): on_timer would do nothing with it.
+                    continue
                 # Whatever a controller is handed may read its evidence: the pulses its
                 # folded neighbours gave it first; and a folded module ticks for real
                 # again from here on.
                 _prepare(world, i, t)
             if a != TICK:
-                do(i, t, ctl[i].on_timer(t * rate[i], a))
+                do(i, t, ci.on_timer(t * rate[i], a))
                 continue
             # The probing tick, the most frequent event of all.  Its usual answer is
             # pulses and the next tick: carried out here, inline (the pulse loop is
             # _pulse written out: calling it costs 6-15 % of a probing run).  Any other
             # action makes it a tick that changed something: the general path.
-            ci = ctl[i]  # (a Controller: typed in the compiled build, world.pxd)
             acts = ci.on_tick(t * rate[i])
             for act in acts:
                 if act[0] != _PROBE and act[0] != _TIMER:
@@ -588,7 +592,9 @@ def _loop(world: World, until: float) -> int:
                         step = y / rate[i]
                         # A quiet tick: fold the ticks that follow, until an event of
                         # the module's own (or a neighbour's silence) makes them real.
-                        if not (fold and mask == 15 and _fold_tick(world, i, ci, t, step)):
+                        if not (
+                            fold and mask == 15 and x == TICK and _fold_tick(world, i, ci, t, step)
+                        ):
                             eng.at(t + step, EV_TIMER, i, x)
                         continue
                     mask = x
