@@ -12,7 +12,7 @@ from conro.core.probing cimport Prober
 from conro.sim.engine cimport Engine
 
 @cython.locals(eng=Engine, ci=Controller, cj=Controller, cur=list, ctl=list, alive=bytearray,
-               folded=bytearray, pulsed=bytearray, fold=bint, n=cython.long,
+               pulsed=bytearray, fold=bint, n=cython.long,
                npulse=cython.long, kind=cython.long, i=cython.long, c=cython.long,
                q=cython.long, j=cython.long, base=cython.long, mask=cython.long)
 cpdef long _loop(world, until) except? -1
@@ -33,9 +33,6 @@ cdef _unfold_port(world, long port, double t)
 
 @cython.locals(folded=bytearray, c=cython.long, q=cython.long)
 cdef _prepare(world, long j, double t)
-
-@cython.locals(pr=Prober)
-cdef _pulsed_folded(world, long j, long c, double t)
 
 @cython.locals(c=cython.long, q=cython.long)
 cdef _unfold_unpulsed(world, long i, double t, long mask)

@@ -457,8 +457,6 @@ class World:
                     continue
                 self._pulses += 1
                 acts = self.ctl[j].on_probe(t * self.rate[j], q & 3, sigs[c])
-                if self.folded[j]:
-                    _pulsed_folded(self, j, q & 3, t)
                 if acts:
                     self._do(j, t, acts)
 
@@ -548,7 +546,6 @@ def _loop(world: World, until: float) -> int:
     peer = world.peer
     do = world._do
     rnd = world.rng.random
-    folded = world.folded
     pulsed = world.pulsed
     fold = world.fold
     n = 0
@@ -612,8 +609,6 @@ def _loop(world: World, until: float) -> int:
                             npulse += 1
                             cj = ctl[j]
                             more = cj.on_probe(t * rate[j], q & 3, y[c])
-                            if folded[j]:
-                                _pulsed_folded(world, j, q & 3, t)
                             if more:
                                 do(j, t, more)
                 if fold:
@@ -671,11 +666,12 @@ def _loop(world: World, until: float) -> int:
 # anything reads a neighbour's evidence (a controller is handed an event, a world event,
 # sync()), writes there the time of its latest folded pulse.  Folding lasts until the
 # module is handed an event of its own (it then ticks for real from its next tick on), a
-# link of its is made or cut, a neighbour dies or stops pulsing it, or a neighbour's
-# pulse says something new; under loss nothing is folded (pulses draw from the world's
-# generator).  The results and traces are the same bytes as with every tick an event
-# (World.fold_quiet = False; tests/test_fold.py), and so are the counts of events and
-# pulses (`events`, `pulses`).
+# link of its is made or cut, or a neighbour dies or stops pulsing it (a real pulse that
+# reaches a folded module only sets its evidence: its links are the ones it folded with,
+# its neighbours' signatures never change); under loss nothing is folded (pulses draw
+# from the world's generator).  The results and traces are the same bytes as with every
+# tick an event (World.fold_quiet = False; tests/test_fold.py), and so are the counts of
+# events and pulses (`events`, `pulses`).
 
 
 def _fold_tick(world: World, i: int, ci: Controller, t: float, step: float) -> bool:
@@ -774,14 +770,6 @@ def _prepare(world: World, j: int, t: float) -> None:
         q = peer[j * 4 + c]
         if q >= 0 and folded[q >> 2]:
             world.ctl[j].prober.last_ev[c] = _advance(world, q >> 2, t) * world.rate[j]
-
-
-def _pulsed_folded(world: World, j: int, c: int, t: float) -> None:
-    """A real pulse reached folded module j on c: if it said something new (a new
-    signature, or a neighbour on a connector j held inactive), j's next tick is real."""
-    pr = world.ctl[j].prober
-    if pr.alert or not pr.topo >> c & 1:
-        _unfold(world, j, t)
 
 
 def _unfold_unpulsed(world: World, i: int, t: float, mask: int) -> None:
