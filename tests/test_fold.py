@@ -67,3 +67,9 @@ def test_counts_read_twice_are_the_same_and_a_sync_after_a_sync_does_nothing():
     ev = [bytes(c.prober.last_ev) for c in w.ctl]
     w.sync()
     assert (w.events, w.pulses) == first and [bytes(c.prober.last_ev) for c in w.ctl] == ev
+
+
+@pytest.mark.parametrize("seed", [6, 23])
+def test_bigger_lossless_storms_give_the_same_bytes_folded(seed):
+    """Storms of 480 and 1,190 modules (bigger trees fold and unfold in more ways)."""
+    assert _same(_lossless(make_storm(seed, max_modules=2000))) > 1000
