@@ -19,7 +19,7 @@ cpdef long _loop(world, until) except? -1
 
 @cython.locals(pr=Prober, alive=bytearray, folded=bytearray, pulsed=bytearray,
                live=cython.long, n=cython.long, c=cython.long, q=cython.long, k=cython.long)
-cdef bint _fold_tick(world, long i, Controller ci, t, step) except -1
+cpdef bint _fold_tick(world, long i, Controller ci, t, step) except -1
 
 @cython.locals(nxt=cython.double, step=cython.double, last=cython.double, n=cython.long)
 cdef double _advance(world, long k, double t) except? -1.0

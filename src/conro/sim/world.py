@@ -577,10 +577,10 @@ def _loop(world: World, until: float) -> int:
             acts = ci.on_tick(t * rate[i])
             for act in acts:
                 if act[0] != _PROBE and act[0] != _TIMER:
-                    pulsed[i] = 0  # (_pulse records what it pulses)
+                    pulsed[i] = 0  # (_pulse records what it pulses, and unfolds for it)
                     do(i, t, acts)
-                    if fold and pulsed[i] != 15 and world.nfolded:
-                        _unfold_unpulsed(world, i, t, pulsed[i])
+                    if fold and pulsed[i] == 0 and world.nfolded:  # it pulsed nothing
+                        _unfold_unpulsed(world, i, t, 0)
                     break
             else:
                 mask = 0
@@ -615,39 +615,32 @@ def _loop(world: World, until: float) -> int:
                     pulsed[i] = mask
                     if mask != 15 and world.nfolded:
                         _unfold_unpulsed(world, i, t, mask)
-        elif kind == EV_LINE:
-            if alive[i]:
-                if fold:
-                    _prepare(world, i, t)
-                do(i, t, ctl[i].on_line(t * rate[i], a, b))
-        elif kind == EV_FRAME:
-            src, data = b
-            # The frame is lost if the link broke (or the receiver died) in flight.
-            if alive[i] and peer[src] == i * 4 + a:
+        elif kind == EV_WORLD:
+            world._apply(t, a, b)
+        elif alive[i]:
+            if kind == EV_FRAME:
+                src, data = b
+                # The frame is lost if the link broke (or the receiver died) in flight.
+                if peer[src] != i * 4 + a:
+                    continue
                 world.obs.frame_arrived(t, i, a, data)
-                if fold:
-                    _prepare(world, i, t)
-                do(i, t, ctl[i].on_frame(t * rate[i], a, data))
-        elif kind == EV_DOCK:
-            if alive[i]:
-                if fold:
-                    _prepare(world, i, t)
-                do(i, t, ctl[i].on_dock(t * rate[i], a, b))
-        elif kind == EV_SENSE:
-            if alive[i]:
+            if fold:
+                _prepare(world, i, t)
+            ci = ctl[i]
+            if kind == EV_LINE:
+                acts = ci.on_line(t * rate[i], a, b)
+            elif kind == EV_FRAME:
+                acts = ci.on_frame(t * rate[i], a, data)
+            elif kind == EV_DOCK:
+                acts = ci.on_dock(t * rate[i], a, b)
+            elif kind == EV_SENSE:
                 reading = world.body.sense(i, a)
                 world.obs.note(t, i, "sensed", (a, reading))
-                if fold:
-                    _prepare(world, i, t)
-                do(i, t, ctl[i].on_sense(t * rate[i], a, reading))
-        elif kind == EV_BOOT:
-            if alive[i]:
+                acts = ci.on_sense(t * rate[i], a, reading)
+            else:  # EV_BOOT
                 world.obs.note(t, i, "boot", None)
-                if fold:
-                    _prepare(world, i, t)
-                do(i, t, ctl[i].start(t * rate[i]))
-        else:
-            world._apply(t, a, b)
+                acts = ci.start(t * rate[i])
+            do(i, t, acts)
     if eng.now < until:
         eng.now = until
     world._events += n
