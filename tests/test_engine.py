@@ -10,7 +10,7 @@ from hypothesis import strategies as st
 
 from conro.scenario import run_scenario
 from conro.sim.engine import Engine
-from conro.sim.world import World
+from conro.sim import world as world_module
 from stormcampaign import as_scenario, make_storm
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -50,7 +50,7 @@ def _bytes(source):
 
 def _both(source, monkeypatch):
     fast = _bytes(source)
-    monkeypatch.setattr(World, "buckets_per_tick", 0)  # one bucket: a plain binary heap
+    monkeypatch.setattr(world_module, "BUCKETS_PER_TICK", 0)  # one bucket: a plain binary heap
     assert _bytes(source) == fast
 
 

@@ -1,6 +1,6 @@
 """Quiet probing folded into the host (sim/world.py, "quiet probing, folded") changes no
 byte: the paper's scenarios and random storms give the same result, trace and counts of
-events and pulses as with every tick and pulse an event of its own (World.fold_quiet =
+events and pulses as with every tick and pulse an event of its own (sim/world.py FOLD_QUIET =
 False), and the fold did fold (else these would compare the reference with itself)."""
 
 from pathlib import Path
@@ -11,7 +11,7 @@ from hypothesis import strategies as st
 
 from conro.scenario import run_scenario
 from conro.sim.build import make_world
-from conro.sim.world import World
+from conro.sim import world as world_module
 from stormcampaign import as_scenario, make_storm
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -27,7 +27,7 @@ def _run(source):
 def _same(source):
     got, folds = _run(source)
     with pytest.MonkeyPatch.context() as mp:
-        mp.setattr(World, "fold_quiet", False)
+        mp.setattr(world_module, "FOLD_QUIET", False)
         want, none = _run(source)
     assert none == 0
     assert got == want

@@ -11,7 +11,7 @@ from pathlib import Path
 import pytest
 
 from conro.sim.build import make_world
-from conro.sim.world import World
+from conro.sim import world as world_module
 
 SRC = Path(__file__).resolve().parent.parent / "src"
 
@@ -78,7 +78,7 @@ def test_a_run_leaves_what_someone_froze_frozen():
 def test_what_a_run_made_is_left_to_the_oldest_generation(monkeypatch):
     # Every tick an event (a robot with nothing to do folds all its ticks, sim/world.py,
     # and its queue would be empty).
-    monkeypatch.setattr(World, "fold_quiet", False)
+    monkeypatch.setattr(world_module, "FOLD_QUIET", False)
     world = make_world("quadruped", seed=1)
     was = gc.isenabled()
     gc.disable()  # no collection in between: where the run left things is what is seen

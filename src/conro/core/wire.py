@@ -37,9 +37,10 @@ _CRC = crc8_table()
 
 def crc8(data, end):
     """CRC-8 (polynomial 0x07, initial value 0) of data[:end]."""
+    table = _CRC  # (a local: the compiled build reads it through a byte view, wire.pxd)
     crc = 0
     for i in range(end):
-        crc = _CRC[crc ^ data[i]]
+        crc = table[crc ^ data[i]]
     return crc
 
 

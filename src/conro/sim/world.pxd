@@ -1,38 +1,92 @@
-# Cython declarations for world.py (the optional compiled build, setup.py): C types for
-# the locals of the loop and of the fold's functions.  World stays a Python class (the
-# physics host subclasses it and the tests set its class attributes).  Times stay Python
-# objects in the loop (a scenario's integer time stays an int in the trace); the fold's
-# tick schedule is C doubles (the same IEEE doubles as Python's floats); module,
-# connector and port numbers are C longs; the per-module arrays stay objects (they grow
-# when a module is added during a run, which a buffer view held on them would forbid).
+# Cython declarations for world.py (the optional compiled build, setup.py): World as an
+# extension type, whose attributes are C fields (the loop and the fold's functions read
+# them at every event: a dict lookup each on a Python class), its hot methods called
+# directly, and C types for the locals of the loop and of the fold's functions.  The
+# physics host subclasses World in Python, as before.  Times stay Python objects in the
+# loop (a scenario's integer time stays an int in the trace); the fold's tick schedule is
+# C doubles (the same IEEE doubles as Python's floats); module, connector and port numbers
+# and the counters are C integers (64 bits: far beyond any run); the per-module arrays
+# stay objects (they grow when a module is added during a run, which a buffer view held
+# on them would forbid).
 
 cimport cython
 from conro.core.controller cimport Controller
 from conro.core.probing cimport Prober
 from conro.sim.engine cimport Engine
 
+cdef class World:
+    cdef public object p
+    cdef public object rules
+    cdef public object seed
+    cdef public Engine engine
+    cdef public object obs
+    cdef public object rng
+    cdef public object loss
+    cdef public list names
+    cdef public dict index
+    cdef public list ctl
+    cdef public object rate
+    cdef public object peer
+    cdef public bytearray out_level
+    cdef public bytearray alive
+    cdef public bytearray present
+    cdef public long long frames_sent
+    cdef public dict frames_by_kind
+    cdef public dict bytes_by_kind
+    cdef public object sent_by
+    cdef public object before_change
+    cdef public long long frames_lost
+    cdef public long long pulses_lost
+    cdef public object _edges
+    cdef public bint _draining
+    cdef public long long _events
+    cdef public long long _pulses
+    cdef public bint fold
+    cdef public bytearray folded
+    cdef public object fnext
+    cdef public object flast
+    cdef public object fstep
+    cdef public bytearray fpeers
+    cdef public bytearray pulsed
+    cdef public long long nfolded
+    cdef public long long folds
+    cdef public long long unfolds
+    cdef public object _synced
+    cdef public object boot_spread
+    cdef public object body
+
+    @cython.locals(eng=Engine, op=cython.long, port=cython.long, q=cython.long)
+    cpdef _do(self, long i, t, acts)
+    @cython.locals(q=cython.long, j=cython.long)
+    cpdef _drain(self, t)
+    @cython.locals(q=cython.long, kind=cython.long)
+    cpdef _send(self, long i, t, long c, frame)
+    @cython.locals(alive=bytearray, base=cython.long, c=cython.long, q=cython.long,
+                   j=cython.long)
+    cpdef _pulse(self, long i, t, long mask, sigs)
+
 @cython.locals(eng=Engine, ci=Controller, cj=Controller, cur=list, ctl=list, alive=bytearray,
                pulsed=bytearray, fold=bint, n=cython.long,
                npulse=cython.long, kind=cython.long, i=cython.long, c=cython.long,
                q=cython.long, j=cython.long, base=cython.long, mask=cython.long)
-cpdef long _loop(world, until) except? -1
+cpdef long _loop(World world, until) except? -1
 
 @cython.locals(pr=Prober, alive=bytearray, folded=bytearray, pulsed=bytearray,
                live=cython.long, n=cython.long, c=cython.long, q=cython.long, k=cython.long)
-cpdef bint _fold_tick(world, long i, Controller ci, t, step) except -1
+cpdef bint _fold_tick(World world, long i, Controller ci, t, step) except -1
 
 @cython.locals(nxt=cython.double, step=cython.double, last=cython.double, n=cython.long)
-cdef double _advance(world, long k, double t) except? -1.0
+cdef double _advance(World world, long k, double t) except? -1.0
 
 @cython.locals(alive=bytearray, c=cython.long, q=cython.long, j=cython.long)
-cdef _spread(world, long k, double last)
+cdef _spread(World world, long k, double last)
 
-cdef _unfold(world, long k, double t)
+cdef _unfold(World world, long k, double t)
 
-cdef _unfold_port(world, long port, double t)
+cdef _unfold_port(World world, long port, double t)
 
 @cython.locals(folded=bytearray, c=cython.long, q=cython.long)
-cdef _prepare(world, long j, double t)
+cdef _prepare(World world, long j, double t)
 
 @cython.locals(c=cython.long, q=cython.long)
-cdef _unfold_unpulsed(world, long i, double t, long mask)
+cdef _unfold_unpulsed(World world, long i, double t, long mask)

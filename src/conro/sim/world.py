@@ -82,12 +82,18 @@ def _age_young_objects() -> None:
         gc.unfreeze()
 
 
+# The fast paths' reference settings, which the tests compare with (module variables: in
+# the compiled build World is an extension type, whose class attributes cannot be set).
+# Buckets of the event queue per probing tick (engine.py); 0: one bucket, a plain binary
+# heap.
+BUCKETS_PER_TICK = 32
+# Quiet probing folded into the host (the fold's functions below _loop); False: every tick
+# and pulse is an event of its own.
+FOLD_QUIET = True
+
+
 class World:
-    # Buckets of the event queue per probing tick (engine.py); 0: one bucket, a plain
-    # binary heap (the reference the tests compare the calendar queue with).
-    buckets_per_tick = 32
-    # Quiet probing folded into the host (the fold's functions below _loop); False: every
-    # tick and pulse is an event of its own (the reference the tests compare the fold with).
+    # A host whose cost is elsewhere may keep every tick an event (physics: MuJoCo's step).
     fold_quiet = True
 
     def __init__(
@@ -108,7 +114,7 @@ class World:
         self.rules = rules
         self.seed = seed
         # The calendar queue's buckets: at N modules, about N / buckets_per_tick ticks each.
-        k = self.buckets_per_tick
+        k = BUCKETS_PER_TICK
         self.engine = Engine(params.tick / k if k else float("inf"))
         self.obs = observer if observer is not None else Observer()
         self.rng = random.Random(seed * 1000003 + _HOST_SEED_SALT)  # loss, drift, boot
@@ -143,7 +149,9 @@ class World:
         floor = params.silence_limit(params.misses_needed(params.loss))
         # Folding is exact only if a neighbour's pulses, one spacing apart, are never
         # silence to the receiver nor a gap that loss made (probing.py).
-        self.fold = self.fold_quiet and gap < floor and gap < params.lossy_gap * params.tick
+        self.fold = (
+            FOLD_QUIET and self.fold_quiet and gap < floor and gap < params.lossy_gap * params.tick
+        )
         self.folded = bytearray()
         self.fnext = array("d")
         self.flast = array("d")
@@ -544,7 +552,6 @@ def _loop(world: World, until: float) -> int:
     rate = world.rate
     alive = world.alive
     peer = world.peer
-    do = world._do
     rnd = world.rng.random
     pulsed = world.pulsed
     fold = world.fold
@@ -568,7 +575,7 @@ def _loop(world: World, until: float) -> int:
                 # again from here on.
                 _prepare(world, i, t)
             if a != TICK:
-                do(i, t, ci.on_timer(t * rate[i], a))
+                world._do(i, t, ci.on_timer(t * rate[i], a))
                 continue
             # The probing tick, the most frequent event of all.  Its usual answer is
             # pulses and the next tick: carried out here, inline (the pulse loop is
@@ -578,7 +585,7 @@ def _loop(world: World, until: float) -> int:
             for act in acts:
                 if act[0] != _PROBE and act[0] != _TIMER:
                     pulsed[i] = 0  # (_pulse records what it pulses, and unfolds for it)
-                    do(i, t, acts)
+                    world._do(i, t, acts)
                     if fold and pulsed[i] == 0 and world.nfolded:  # it pulsed nothing
                         _unfold_unpulsed(world, i, t, 0)
                     break
@@ -610,7 +617,7 @@ def _loop(world: World, until: float) -> int:
                             cj = ctl[j]
                             more = cj.on_probe(t * rate[j], q & 3, y[c])
                             if more:
-                                do(j, t, more)
+                                world._do(j, t, more)
                 if fold:
                     pulsed[i] = mask
                     if mask != 15 and world.nfolded:
@@ -640,7 +647,7 @@ def _loop(world: World, until: float) -> int:
             else:  # EV_BOOT
                 world.obs.note(t, i, "boot", None)
                 acts = ci.start(t * rate[i])
-            do(i, t, acts)
+            world._do(i, t, acts)
     if eng.now < until:
         eng.now = until
     world._events += n
