@@ -10,8 +10,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from conro.scenario import run_scenario
-from conro.sim.build import make_world
 from conro.sim import world as world_module
+from conro.sim.build import make_world
 from stormcampaign import as_scenario, make_storm
 
 ROOT = Path(__file__).resolve().parent.parent

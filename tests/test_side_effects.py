@@ -10,8 +10,8 @@ from pathlib import Path
 
 import pytest
 
-from conro.sim.build import make_world
 from conro.sim import world as world_module
+from conro.sim.build import make_world
 
 SRC = Path(__file__).resolve().parent.parent / "src"
 
