@@ -13,7 +13,6 @@ with one bucket (a plain binary heap, the world's queue before), both by the sam
 import argparse
 import random
 import time
-from heapq import heappop
 
 from conro.sim.engine import Engine
 
@@ -28,14 +27,11 @@ def one(n, events, width, seed=1):
         p = TICK * (1 + rng.uniform(-1e-4, 1e-4)) if i % 10 else 0.05
         period.append(p)
         eng.at(rng.uniform(0.0, TICK), 0, i)
-    cur, push = eng.cur, eng.push
+    pop, at = eng.pop, eng.at
     t0 = time.process_time()
     for _ in range(events):
-        if not cur:
-            eng.refill()
-        t, _, kind, i, a, b = heappop(cur)
-        eng.seq += 1
-        push((t + period[i], eng.seq, kind, i, a, b))
+        t, _, kind, i, a, b = pop()
+        at(t + period[i], kind, i, a, b)
     return 1e6 * (time.process_time() - t0) / events
 
 

@@ -163,6 +163,24 @@ def test_a_stalled_servo_goes_on_when_a_cut_takes_the_obstacle_away():
     assert math.degrees(body.angles[2 * 4 + YAW]) == pytest.approx(65, abs=0.5)
 
 
+def test_a_module_added_to_a_piece_with_a_stalled_servo_is_posed_with_its_link():
+    # The stalled servo tries again while the link is being made (the world's peer table
+    # shows it only after): the joined piece's poses must hold the new module (a random
+    # storm, seed 5314, found the KeyError).
+    world = make_world("snake:6")
+    body = world.body
+    for name in ("m1", "m2", "m3", "m4"):
+        command(world, name, YAW, deg_to_step(65))
+    command(world, "m5", YAW, deg_to_step(65), t=1.0)  # stalls against the head
+    assert body.stalled
+    schedule(world, 1.5, "add", ("m7", ["m6.f-m7.b"]))
+    world.run(1.6)
+    assert body.piece[6] is body.piece[0]
+    cached = body.connector(6, B)[0]
+    body.piece[6].poses = None  # computed again from the peer table, as after the link
+    assert math.dist(cached, body.connector(6, B)[0]) < 1e-12
+
+
 def test_a_split_keeps_every_pose_and_each_part_moves_on_its_own():
     world = make_world("snake:6")
     for name in world.names:

@@ -109,6 +109,9 @@ class KinematicBody:
         self.piece: list[Piece] = []  # module number -> its piece
         # joint (2 * module + joint) -> the angle its stalled servo still turns towards
         self.stalled: dict[int, float] = {}
+        # The link attach() is making: the world's peer table shows it only once attach()
+        # returns, while the stalled servos it lets go compute the joined piece's poses.
+        self._making: Link | None = None
 
     @property
     def mm(self) -> Dimensions:
@@ -158,7 +161,11 @@ class KinematicBody:
         p.nlinks += 1
         p.settle(COLLIDE_LIMIT)
         if self.stalled:
-            self._unstall(p)
+            self._making = (male >> 2, male & 3, female >> 2)
+            try:
+                self._unstall(p)
+            finally:
+                self._making = None
 
     def detach(self, male: int, female: int) -> None:
         """(Called while the world's peer table still holds the link.)"""
@@ -227,6 +234,8 @@ class KinematicBody:
         if p.poses is None:
             roots = {p.anchor: self._anchor_pose(p)}
             own = links(p.members, self.world.peer)
+            if self._making is not None:  # in links()'s order: by male module, connector
+                own = sorted([*own, self._making])
             p.poses = _forward(self.mm, own, self._angles(p.members), roots)
         return p.poses
 

@@ -23,7 +23,6 @@ own clock) is the world's `body` (sim/body.py): forward kinematics in the simula
 """
 
 import gc
-import heapq
 import random
 from array import array
 from collections import deque
@@ -532,8 +531,7 @@ class World:
 
     def _run(self, until: float) -> int:
         eng = self.engine
-        cur = eng.cur  # the calendar queue's current bucket (engine.py): always this list
-        if not (cur or eng.refill()) or cur[0][0] > until:
+        if not eng.due(until):
             # Nothing is due: what the loop ends with.  The physics host calls this every
             # control period, and most periods have no event (bench/physics.py).
             if eng.now < until:
@@ -546,8 +544,6 @@ def _loop(world: World, until: float) -> int:
     """World._run: the loop, as a function of its own (the compiled build types its locals,
     world.pxd; a method of a class that stays a Python class cannot be)."""
     eng = world.engine
-    cur = eng.cur  # the calendar queue's current bucket (engine.py): always this list
-    pop = heapq.heappop
     ctl = world.ctl
     rate = world.rate
     alive = world.alive
@@ -557,8 +553,11 @@ def _loop(world: World, until: float) -> int:
     fold = world.fold
     n = 0
     npulse = 0
-    while (cur or eng.refill()) and cur[0][0] <= until:
-        t, _, kind, i, a, b = pop(cur)
+    while True:
+        entry = eng.pop_due(until)
+        if entry is None:
+            break
+        t, _, kind, i, a, b = entry
         eng.now = t
         n += 1
         if kind == EV_TIMER:
