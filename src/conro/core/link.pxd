@@ -3,6 +3,11 @@
 # layer an extension type with C fields.  `up` stays any object (tests drive the machine
 # with stand-ins for the controller); connector numbers are C longs.
 
+cimport cython
+
+# The table's width (events per state), read at every dispatch: a C constant.
+cdef long _EVENTS
+
 cdef class Link:
     cdef public object up
     cdef public object p
@@ -20,4 +25,5 @@ cdef class Link:
     cpdef on_frame(self, now, long c, data, out)
     cpdef on_timer(self, now, long c, token, out)
     cpdef bint armed(self, long c, token) except -1
+    @cython.locals(state=cython.long)
     cpdef _fire(self, now, long c, long event, out)

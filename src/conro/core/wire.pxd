@@ -7,3 +7,6 @@ cimport cython
 
 @cython.locals(crc=cython.long, i=cython.Py_ssize_t, table="const unsigned char[:]")
 cpdef long crc8(const unsigned char[:] data, Py_ssize_t end) except? -1
+
+@cython.locals(n=cython.Py_ssize_t, frame=bytearray)
+cpdef bytes encode_frame(kind, seq, payload=*, fresh=*, sig=*)

@@ -49,9 +49,14 @@ def encode_frame(kind, seq, payload=b"", fresh=0, sig=0):
     n = len(payload) + OVERHEAD
     if n > MAX_FRAME:
         raise ValueError("frame of %d bytes exceeds MAX_FRAME" % n)
-    head = ((kind & 0x3F) << 2) | ((fresh & 1) << 1) | (seq & 1)
-    body = bytes((head, (sig >> 8) & 0xFF, sig & 0xFF)) + bytes(payload)
-    return body + bytes((crc8(body, n - 1),))
+    # One buffer, filled in place (a frame is made at every message: few allocations).
+    frame = bytearray(n)
+    frame[0] = ((kind & 0x3F) << 2) | ((fresh & 1) << 1) | (seq & 1)
+    frame[1] = (sig >> 8) & 0xFF
+    frame[2] = sig & 0xFF
+    frame[3 : n - 1] = payload
+    frame[n - 1] = crc8(frame, n - 1)
+    return bytes(frame)
 
 
 def decode_frame(data):

@@ -14,6 +14,12 @@ from conro.core.controller cimport Controller
 from conro.core.probing cimport Prober
 from conro.sim.engine cimport Engine
 
+# The kinds of event and the action codes, compared at every event: C constants (they are
+# not module attributes in this build; nothing outside the module reads them).
+cdef long EV_TIMER, EV_LINE, EV_FRAME, EV_BOOT, EV_WORLD, EV_DOCK, EV_SENSE
+cdef long _TIMER, _LINE, _PROBE, _SEND, _NOTE, _JOINT, _DOCK, _UNDOCK, _SENSE
+cdef long TICK
+
 cdef class World:
     cdef public object p
     cdef public object rules

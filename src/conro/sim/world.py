@@ -32,7 +32,7 @@ from typing import Any
 from ..core import actions as A
 from ..core.controller import Controller
 from ..core.params import LinkParams
-from ..core.registry import TICK_KEY as TICK
+from ..core.registry import TICK_KEY
 from ..core.rng import derive_seed
 from ..core.rules import RuleTable
 from ..model._bulk import gc_paused
@@ -57,8 +57,11 @@ _HOST_SEED_SALT = 0x5EED
 _TOPOLOGY = ("attach", "detach", "add", "remove", "fail")
 
 # Action codes as module globals: the dispatch in _do is the host's hottest code.
+# (These and the kinds above are C constants in the compiled build, world.pxd: compared
+# with a C integer at every event.)
 _TIMER, _LINE, _PROBE, _SEND, _NOTE = A.TIMER, A.LINE, A.PROBE, A.SEND, A.NOTE
 _JOINT, _DOCK, _UNDOCK, _SENSE = A.JOINT, A.DOCK, A.UNDOCK, A.SENSE
+TICK = TICK_KEY  # the probing tick's timer key
 
 PortLink = tuple[str, int, str, int]  # (male module, male connector, female module, its c)
 Action = tuple[int, Any, Any]  # (op, a, b), as the controller returns them
