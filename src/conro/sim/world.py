@@ -115,7 +115,7 @@ class World:
         self.p = params
         self.rules = rules
         self.seed = seed
-        # The calendar queue's buckets: at N modules, about N / buckets_per_tick ticks each.
+        # The calendar queue's buckets: at N modules, about N / BUCKETS_PER_TICK ticks each.
         k = BUCKETS_PER_TICK
         self.engine = Engine(params.tick / k if k else float("inf"))
         self.obs = observer if observer is not None else Observer()
@@ -545,7 +545,7 @@ class World:
 
 def _loop(world: World, until: float) -> int:
     """World._run: the loop, as a function of its own (the compiled build types its locals,
-    world.pxd; a method of a class that stays a Python class cannot be)."""
+    world.pxd)."""
     eng = world.engine
     ctl = world.ctl
     rate = world.rate
@@ -672,7 +672,7 @@ def _loop(world: World, until: float) -> int:
 # reaches a folded module only sets its evidence: its links are the ones it folded with,
 # its neighbours' signatures never change); under loss nothing is folded (pulses draw
 # from the world's generator).  The results and traces are the same bytes as with every
-# tick an event (World.fold_quiet = False; tests/test_fold.py), and so are the counts of
+# tick an event (FOLD_QUIET = False; tests/test_fold.py), and so are the counts of
 # events and pulses (`events`, `pulses`).
 
 
