@@ -59,15 +59,16 @@ class Engine:
 
     def __init__(self, width: float = 0.0125) -> None:
         room = 16 if KEYED else 0
-        self.cur: list[Entry | None] = [None] * room  # the heap: entries of buckets to `bucket`
+        # The heap: entries of buckets up to `bucket` (KEYED: and None in the room beyond n)
+        self.cur: list[Any] = [None] * room
         self.tk = array("d", bytes(8 * room))  # cur[k]'s time (KEYED)
         self.sq = array("q", bytes(8 * room))  # cur[k]'s sequence number (KEYED)
         self.n = 0  # entries in the heap
         # The arrays as the sifts read them: the arrays themselves here; in the compiled
         # build, C views of them (released while they grow: an array with a view held on
         # it cannot be resized).
-        self._tk = self.tk
-        self._sq = self.sq
+        self._tk: Any = self.tk
+        self._sq: Any = self.sq
         # bucket number -> its entries (a list, unsorted), for buckets > bucket
         self.far: dict[int, list[Entry]] = {}
         self.later: list[int] = []  # a heap of the bucket numbers in `far`
