@@ -82,6 +82,17 @@ def test_the_build_is_the_one_asked_for():
     assert conro.build().startswith("compiled") == bool(got)
 
 
+def test_the_queue_keeps_its_keys_in_arrays_only_when_compiled():
+    # The keyed heap is the compiled build's (C arrays); pure Python keeps heapq's, faster
+    # there (sim/engine.py): the same pops either way, so only this tells them apart.
+    from conro.sim import engine
+
+    assert engine.KEYED == ("conro.sim.engine" in conro.compiled())
+    eng = engine.Engine()
+    eng.at(0.0, 0, 1)
+    assert (len(eng.tk), eng.n) == ((16, 1) if engine.KEYED else (0, 0))
+
+
 def test_no_compiled_module_in_the_source_tree_is_older_than_its_source():
     """An editable install imports the extension module even when its .py file has been
     edited since: make test rebuilds it first (the Makefile's EXT rule)."""

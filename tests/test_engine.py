@@ -59,6 +59,15 @@ def test_the_paper_scenarios_give_the_same_bytes_as_with_one_heap(name, monkeypa
     _both(str(ROOT / "scenarios" / name), monkeypatch)
 
 
+def test_a_refill_keeps_what_the_heap_still_holds():
+    eng = Engine(1.0)
+    for t in (0.75, 0.5, 2.5, 1.5, 0.25):  # buckets 0 (the heap), 2 and 1
+        eng.at(t, 0, int(t * 4))
+    assert eng.refill() and eng.bucket == 1  # bucket 1 joins the three of bucket 0
+    assert [eng.pop()[0] for _ in range(5)] == [0.25, 0.5, 0.75, 1.5, 2.5]
+    assert eng.pop() is None and len(eng) == 0 and not eng.due(10.0)
+
+
 @settings(max_examples=8, deadline=None)
 @given(st.integers(0, 10**6))
 def test_random_storms_give_the_same_bytes_as_with_one_heap(seed):

@@ -127,11 +127,17 @@ def test_a_motion_through_another_module_is_refused_and_noted():
     assert sum(r[2] == "blocked" for r in world.obs.records) == 1
 
 
-def test_a_stalled_servo_keeps_its_target_and_goes_there_once_the_way_is_free():
+def curled_snake():
+    """snake:6 with m1 to m4 yawed 65 degrees: the tail, turned as far, would run into the
+    head (the stalled-servo tests start here)."""
     world = make_world("snake:6")
-    body = world.body
     for name in ("m1", "m2", "m3", "m4"):
         command(world, name, YAW, deg_to_step(65))
+    return world, world.body
+
+
+def test_a_stalled_servo_keeps_its_target_and_goes_there_once_the_way_is_free():
+    world, body = curled_snake()
     command(world, "m5", YAW, deg_to_step(65), t=1.0)  # the tail would run into the head
     assert body.angles[2 * 4 + YAW] == 0.0  # stalled, straight
     command(world, "m1", YAW, deg_to_step(0), t=2.0)  # the head moves out of the way
@@ -152,10 +158,7 @@ def test_a_stalled_servo_keeps_its_target_and_goes_there_once_the_way_is_free():
 
 
 def test_a_stalled_servo_goes_on_when_a_cut_takes_the_obstacle_away():
-    world = make_world("snake:6")
-    body = world.body
-    for name in ("m1", "m2", "m3", "m4"):
-        command(world, name, YAW, deg_to_step(65))
+    world, body = curled_snake()
     command(world, "m5", YAW, deg_to_step(65), t=1.0)  # stalls against the head
     assert body.angles[2 * 4 + YAW] == 0.0
     schedule(world, 1.5, "detach", "m1.f-m2.b")  # the head leaves the piece
@@ -167,10 +170,7 @@ def test_a_module_added_to_a_piece_with_a_stalled_servo_is_posed_with_its_link()
     # The stalled servo tries again while the link is being made (the world's peer table
     # shows it only after): the joined piece's poses must hold the new module (a random
     # storm, seed 5314, found the KeyError).
-    world = make_world("snake:6")
-    body = world.body
-    for name in ("m1", "m2", "m3", "m4"):
-        command(world, name, YAW, deg_to_step(65))
+    world, body = curled_snake()
     command(world, "m5", YAW, deg_to_step(65), t=1.0)  # stalls against the head
     assert body.stalled
     schedule(world, 1.5, "add", ("m7", ["m6.f-m7.b"]))
@@ -179,6 +179,28 @@ def test_a_module_added_to_a_piece_with_a_stalled_servo_is_posed_with_its_link()
     cached = body.connector(6, B)[0]
     body.piece[6].poses = None  # computed again from the peer table, as after the link
     assert math.dist(cached, body.connector(6, B)[0]) < 1e-12
+
+
+def test_the_link_being_made_is_laid_out_in_the_order_the_peer_table_gives(monkeypatch):
+    # In a piece with a loop the order of the links decides which one closes it, so the
+    # poses of the retry during attach() take the links as links() gives them after: here
+    # the new link's male end, m1, comes before the snake's other links, not last.
+    from conro.sim import kinematic
+
+    world, body = curled_snake()
+    seen = []
+    real = kinematic._forward
+
+    def spy(mm, links, angles, roots):
+        if body._making is not None:
+            seen.append(list(links))
+        return real(mm, links, angles, roots)
+
+    monkeypatch.setattr(kinematic, "_forward", spy)
+    command(world, "m5", YAW, deg_to_step(65), t=1.0)  # stalls against the head
+    schedule(world, 1.5, "add", ("m7", ["m1.l-m7.b"]))
+    world.run(1.6)
+    assert seen and all(x == pieces.links(range(7), world.peer) for x in seen)
 
 
 def test_a_split_keeps_every_pose_and_each_part_moves_on_its_own():

@@ -22,13 +22,15 @@ cdef class Engine:
 
     @cython.locals(k=cython.longlong)
     cpdef at(self, t, long kind, long i, a=*, b=*)
-    @cython.locals(k=cython.longlong, m=cython.Py_ssize_t, j=cython.Py_ssize_t, cur=list,
+    @cython.locals(k=cython.longlong, base=cython.Py_ssize_t, m=cython.Py_ssize_t,
+                   j=cython.Py_ssize_t, cur=list,
                    entries=list, tk="double[:]", sq="long long[:]")
     cpdef bint refill(self) except -1
-    cpdef bint due(self, until) except -1
+    # `until` as a double: compared with the heap's keys as a C double (exact for any time
+    # a run reaches, int or float), not boxed at every event.
+    cpdef bint due(self, double until) except -1
     cdef bint _ready(self) except -1
-    @cython.locals(cur=list)
-    cpdef pop_due(self, until)
+    cpdef pop_due(self, double until)
     @cython.locals(cur=list, tk="double[:]", sq="long long[:]", n=cython.longlong)
     cdef _take(self)
     @cython.locals(cur=list, tk="double[:]", sq="long long[:]", pos=cython.longlong,
@@ -39,4 +41,4 @@ cdef class Engine:
                    right=cython.longlong, ct=cython.double, rt=cython.double,
                    lt=cython.double)
     cdef _down(self, long long pos)
-    cpdef _grow(self)
+    cdef _grow(self)

@@ -97,8 +97,8 @@ class Engine:
             waiting.append(entry)
 
     def refill(self) -> bool:
-        """The heap is empty: move the next bucket's entries into it.  False when nothing
-        is queued at all."""
+        """Move the next bucket's entries into the heap (the loop calls it when the heap is
+        empty; whatever it still holds stays).  False when no later bucket is queued."""
         if not self.later:
             return False
         k = heappop(self.later)
@@ -109,12 +109,13 @@ class Engine:
             cur.extend(entries)
             heapify(cur)
             return True
-        m = len(entries)
+        base = self.n
+        m = base + len(entries)
         while len(self.cur) < m:
             self._grow()
         cur, tk, sq = self.cur, self._tk, self._sq
-        for j in range(m):
-            e = entries[j]
+        for j in range(base, m):
+            e = entries[j - base]
             cur[j] = e
             tk[j] = e[0]
             sq[j] = e[1]
@@ -147,18 +148,15 @@ class Engine:
     def pop_due(self, until: float) -> Entry | None:
         """Take the earliest entry out if it is for `until` or earlier, else None: the
         world's loop, once an event."""
+        if not self._ready():
+            return None
         if KEYED:
-            if not self.n and not self.refill():
-                return None
             if self._tk[0] > until:
                 return None
             return self._take()
-        cur = self.cur
-        if not cur and not self.refill():
+        if self.cur[0][0] > until:
             return None
-        if cur[0][0] > until:
-            return None
-        return heappop(cur)
+        return heappop(self.cur)
 
     def _ready(self) -> bool:
         """Whether the heap holds an entry, after a refill if it was empty."""
