@@ -65,9 +65,9 @@ def test_counts_read_twice_are_the_same_and_a_sync_after_a_sync_does_nothing():
     w = r.world
     assert w.nfolded > 0  # a robot with nothing to do folds every module
     first = (w.events, w.pulses)
-    ev = [bytes(c.prober.last_ev) for c in w.ctl]
+    ev = [c.prober.evidence() for c in w.ctl]
     w.sync()
-    assert (w.events, w.pulses) == first and [bytes(c.prober.last_ev) for c in w.ctl] == ev
+    assert (w.events, w.pulses) == first and [c.prober.evidence() for c in w.ctl] == ev
 
 
 @pytest.mark.parametrize("seed", [6, 23])

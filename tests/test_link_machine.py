@@ -72,7 +72,7 @@ def test_the_answer_drops_the_line_and_sends_the_signed_frame_t3_later():
     assert decode_frame(frame) == (9, 0, 1, SIGS[F], b"ab")  # first frame: fresh, seq 0
     assert link.state(F) == L.ACKW
     # The frame ends T3 plus its bytes after (C); it ends inside T1: no new timer.
-    assert link.t[L.FRAME_END + F] == 0.001 + P.t3 + P.frame_time(2 + OVERHEAD)
+    assert link.times()[L.FRAME_END + F] == 0.001 + P.t3 + P.frame_time(2 + OVERHEAD)
     assert timers(out) == []
     assert owner.names() == ["link_evidence", "link_stamp"]
 
@@ -95,7 +95,7 @@ def test_a_line_falling_after_the_last_byte_is_the_acknowledgement():
     out = []
     link.send(0.0, F, 9, b"ab", out)
     link.on_line(0.0, F, 1, out)
-    end = link.t[L.FRAME_END + F]
+    end = link.times()[L.FRAME_END + F]
     out = []
     link.on_line(end - 0.4 * P.t3, F, 0, out)  # within half of T3: drift, still an ack
     assert ("link_delivered", F, 9) in owner.calls
@@ -108,7 +108,7 @@ def test_a_line_falling_exactly_half_of_t3_early_is_still_the_acknowledgement():
     out = []
     link.send(0.0, F, 9, b"ab", out)
     link.on_line(0.0, F, 1, out)
-    link.on_line(link.t[L.FRAME_END + F] - 0.5 * P.t3, F, 0, [])  # the edge of the window
+    link.on_line(link.times()[L.FRAME_END + F] - 0.5 * P.t3, F, 0, [])  # the edge of the window
     assert ("link_delivered", F, 9) in owner.calls
 
 
@@ -117,7 +117,7 @@ def test_a_line_falling_long_before_the_last_byte_is_no_acknowledgement():
     out = []
     link.send(0.0, F, 9, b"ab", out)
     link.on_line(0.0, F, 1, out)
-    end = link.t[L.FRAME_END + F]
+    end = link.times()[L.FRAME_END + F]
     link.on_line(end - 0.6 * P.t3, F, 0, [])
     assert "link_delivered" not in owner.names()
     assert link.state(F) == L.ACKW
@@ -130,12 +130,13 @@ def test_with_more_queued_the_receiver_has_the_next_turn():
     link.send(0.0, F, 9, b"b", out)
     link.on_line(0.0, F, 1, out)
     out = []
-    link.on_line(link.t[L.FRAME_END + F], F, 0, out)
+    link.on_line(link.times()[L.FRAME_END + F], F, 0, out)
     assert link.state(F) == L.BACKOFF
     assert timers(out) == [(F, P.t3)]
     assert (A.LINE, F, 1) not in out
     out = []
-    link.on_line(link.t[L.FRAME_END + F] + 0.001, F, 1, out)  # the receiver asks first: we answer
+    # the receiver asks first: we answer
+    link.on_line(link.times()[L.FRAME_END + F] + 0.001, F, 1, out)
     assert link.state(F) == L.ANS and out[0] == (A.LINE, F, 1)
 
 
@@ -146,10 +147,10 @@ def test_after_the_turn_the_sender_requests_again():
     link.send(0.0, F, 9, b"b", out)
     link.on_line(0.0, F, 1, out)
     out = []
-    link.on_line(link.t[L.FRAME_END + F], F, 0, out)
+    link.on_line(link.times()[L.FRAME_END + F], F, 0, out)
     (key,) = [k for op, k, _ in out if op == A.TIMER]
     out = []
-    link.on_timer(link.t[L.FRAME_END + F] + P.t3, F, key >> SLOT_BITS, out)
+    link.on_timer(link.times()[L.FRAME_END + F] + P.t3, F, key >> SLOT_BITS, out)
     assert link.state(F) == L.REQ and out[0] == (A.LINE, F, 1)
 
 
@@ -171,7 +172,7 @@ def test_a_replaced_timer_is_ignored():
     link.send(0.0, F, 9, b"ab", out)
     (key,) = [k for op, k, _ in out if op == A.TIMER]
     link.on_line(0.0, F, 1, [])
-    link.on_line(link.t[L.FRAME_END + F], F, 0, [])  # delivered: the T1 timer is stale now
+    link.on_line(link.times()[L.FRAME_END + F], F, 0, [])  # delivered: the T1 timer is stale now
     out = []
     link.on_timer(P.t1, F, key >> SLOT_BITS, out)
     assert out == [] and "link_absent" not in owner.names()
@@ -330,9 +331,8 @@ def test_a_reset_drops_a_raised_line_forgets_the_connector_and_marks_the_next_fr
         link.reset(c, out)
         assert out == [(A.LINE, c, 0)]
         assert link.state(c) == L.IDLE and link.b[L.LINE_IN + c] == 0
-        assert (
-            link.b[L.TX_TAG + c] == 3 and link.b[L.RX_TAG + c] == 255 and link.h[L.RX_SIG + c] == 0
-        )
+        assert link.b[L.TX_TAG + c] == 3 and link.b[L.RX_TAG + c] == 255
+        assert link.words()[L.RX_SIG + c] == 0
         for other in range(4):
             if other != c:
                 assert link.state(other) == L.IDLE and link.b[L.TX_TAG + other] == L.TX_FRESH
@@ -398,8 +398,8 @@ def test_a_first_frame_after_the_senders_reset_is_new_though_its_sequence_bit_re
 def test_a_reset_of_one_connector_leaves_the_others_timers_alone():
     link, owner = make()
     link.send(0.0, LEFT, 9, b"x", [])  # LEFT waits for an answer under its T1 timer
-    token = link.h[LEFT]
+    token = link.words()[LEFT]
     link.reset(F, [])
-    assert link.h[LEFT] == token and link.h[L.RX_SIG + F] == 0
+    assert link.words()[LEFT] == token and link.words()[L.RX_SIG + F] == 0
     link.on_timer(P.t1, LEFT, token, [])  # LEFT's timer still fires: nobody answered
     assert link.state(LEFT) == L.IDLE and ("link_absent", LEFT) in owner.calls

@@ -32,7 +32,7 @@ def link_in(state):
     elif state == L.BACKOFF:
         link.send(now, F, 9, b"x", [])
         link.on_line(now, F, 1, [])
-        link.on_timer(now, F, link.h[L.TOKEN + F], [])  # no acknowledgement: back off
+        link.on_timer(now, F, link.words()[L.TOKEN + F], [])  # no acknowledgement: back off
     assert link.state(F) == state
     return link, now + 0.002
 
@@ -43,13 +43,13 @@ def fire_link(link, now, event, meet):
     if event == L.UP:
         link.on_line(now, F, 1, out)
     elif event == L.DOWN:  # the guard: after our last byte
-        link.on_line(link.t[L.FRAME_END + F] if meet else now, F, 0, out)
+        link.on_line(link.times()[L.FRAME_END + F] if meet else now, F, 0, out)
     elif event == L.FRAME:
         link.on_frame(now, F, encode_frame(9, 0, b"y", 1, 99), out)
     elif event == L.TIMER_DUE:  # the guard: a line held High, answered max_tries times
         link.b[L.LINE_IN + F] = 1
         link.b[L.RX_TRIES + F] = PARAMS.max_tries - 1 if meet else 0
-        link.on_timer(now, F, link.h[L.TOKEN + F], out)
+        link.on_timer(now, F, link.words()[L.TOKEN + F], out)
     else:
         link.send(now, F, 9, b"z", out)
     return out
@@ -83,7 +83,7 @@ def prober_in(state):
     pr = P.Prober(PARAMS)
     if state != P.INACTIVE:
         pr.topo = 1 << F
-        pr.last_ev[F] = 0.0
+        pr.answered(0.0, F, [])  # evidence at 0 (not suspect yet: nothing else)
     if state == P.SUSPECT:
         pr.suspect = 1 << F
     assert pr.state(F) == state

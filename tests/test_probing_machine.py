@@ -110,7 +110,7 @@ def test_a_ping_nobody_answers_reports_the_connector_gone():
     assert notes(acts, "absent") == [F]
     assert notes(acts, "topology") == [(1 << F, 0)]
     assert ctl.topology == 0 and ctl.prober.suspect == 0
-    assert ctl.prober.last_ev[F] == NEVER and ctl.prober.heard[F] == 0
+    assert ctl.prober.evidence()[F] == NEVER and ctl.prober.signatures()[F] == 0
 
 
 def test_an_answered_ping_proves_the_neighbour_and_counts_the_silence_as_loss():
@@ -284,8 +284,8 @@ def test_a_vanished_connector_forgets_what_it_heard_and_nothing_else():
     out = []
     pr.gone(t, F, out)
     assert pr.topo == 1 << L | 1 << B and pr.swapped == 1 << L
-    assert pr.last_ev[F] == NEVER and pr.last_ev[4 + F] == NEVER and pr.heard[F] == 0
-    assert pr.last_ev[1] != NEVER and pr.heard[L] == SIG + 400  # l's evidence is kept
+    assert pr.evidence()[F] == NEVER and pr.evidence()[4 + F] == NEVER and pr.signatures()[F] == 0
+    assert pr.evidence()[1] != NEVER and pr.signatures()[L] == SIG + 400  # l's evidence is kept
     acts = ctl.on_timer(t, tick_key(ctl))
     assert notes(acts, "swapped") == [L]
     ctl.on_probe(t + 0.1, F, SIG)  # f comes back: no swap left over from before
@@ -315,13 +315,13 @@ def test_a_frame_received_from_a_suspect_neighbour_ends_the_suspicion():
     out = []
     pr.received(1.0, F, out)  # the prober on its own: a frame is an answer too
     assert pr.suspect == 0 and pr.state(F) == 1
-    assert pr.last_ev[F] == 1.0
+    assert pr.evidence()[F] == 1.0
 
 
 def test_evidence_exactly_at_the_silence_limit_still_counts_on_every_connector():
     pr = Prober(P)
     for c in (B, L, R, F):
-        pr.last_ev[c] = 0.0
+        pr.answered(0.0, c, [])  # evidence at 0
     seen, _ = pr.tick(pr.limit, 0)  # now − last evidence == the limit, to the bit
     assert seen == 0b1111
     seen, _ = pr.tick(pr.limit + 1e-9, 0)
@@ -331,7 +331,7 @@ def test_evidence_exactly_at_the_silence_limit_still_counts_on_every_connector()
 def test_a_gap_of_exactly_the_lossy_gap_counts_no_loss_and_a_longer_one_does():
     pr = Prober(P)
     pr.topo = 1 << F
-    pr.last_ev[F] = 0.0
+    pr.answered(0.0, F, [])  # evidence at 0
     pr.pulse(pr.lossy_gap, F, SIG)  # exactly the threshold: a pulse late, none lost
     assert pr.lost == 0
     pr.pulse(2 * pr.lossy_gap + 1e-9, F, SIG)

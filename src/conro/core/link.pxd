@@ -1,7 +1,10 @@
 # Cython declarations for link.py (the optional compiled build, setup.py).  The .py file
 # is the source and runs as it is on CPython and MicroPython; this only makes the link
 # layer an extension type with C fields.  `up` stays any object (tests drive the machine
-# with stand-ins for the controller); connector numbers are C longs.
+# with stand-ins for the controller); connector numbers are C longs.  The tokens and the
+# times are C arrays in the object (no array objects of their own); they are not
+# attributes from Python (a list copy would take writes silently): words() and times()
+# read them.
 
 cimport cython
 
@@ -14,8 +17,8 @@ cdef class Link:
     cdef public object rng
     cdef public object sigs
     cdef public bytearray b
-    cdef public object h
-    cdef public object t
+    cdef unsigned short h[8]
+    cdef double t[8]
     cdef public object queue
     cdef public object illegal
 

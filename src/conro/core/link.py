@@ -166,6 +166,16 @@ class Link:
     def state(self, c):
         return self.b[STATE + c]
 
+    def words(self):
+        """h as a list: [TOKEN + c] each connector's timer token, [RX_SIG + c] the
+        signature of its last frame delivered up."""
+        return [self.h[k] for k in range(8)]
+
+    def times(self):
+        """t as a list: [DUE + c] when each connector's timer fires, [FRAME_END + c] when
+        its frame's last byte leaves (local times)."""
+        return [self.t[k] for k in range(8)]
+
     def reset(self, c, out):
         """Forget everything on c (the connector was found inactive)."""
         if self.b[c] != IDLE:

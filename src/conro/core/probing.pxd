@@ -4,7 +4,10 @@
 # limit and margins are C doubles (the same IEEE doubles as Python's floats); counts that
 # could grow without bound (lost) and the times handed in stay Python objects (but tick's
 # `now`, a C double that is only compared).  pulse stays a def: the controller hands it to
-# the host as a bound method.
+# the host as a bound method.  The evidence times and the signatures heard are C arrays in
+# the object (no array objects of their own: one cache line and two allocations fewer per
+# module); they are not attributes from Python (a list copy would take writes silently):
+# evidence() and signatures() read them.
 
 cimport cython
 
@@ -12,7 +15,7 @@ cdef class Prober:
     cdef public object p
     cdef public long topo
     cdef public long suspect
-    cdef public object last_ev
+    cdef double last_ev[8]
     cdef public double limit
     cdef public object prior
     cdef public object misses
@@ -22,7 +25,7 @@ cdef class Prober:
     cdef public double fresh
     cdef public double any_comm
     cdef public tuple sigs
-    cdef public object heard
+    cdef unsigned short heard[4]
     cdef public long swapped
     cdef public long ticks
     cdef public long alert
@@ -33,11 +36,12 @@ cdef class Prober:
 
     cpdef hear(self, long c, sig)
     cpdef answered(self, now, long c, out)
+    @cython.locals(ev=cython.p_double)
     cpdef communicated(self, now, long c)
     cpdef received(self, now, long c, out)
     cpdef gone(self, now, long c, out)
     @cython.locals(seen=cython.long, mask=cython.long, topo=cython.long, c=cython.long,
-                   limit=cython.double, fresh=cython.double)
+                   limit=cython.double, fresh=cython.double, ev=cython.p_double)
     cpdef tick(self, double now, long busy)
     @cython.locals(before=cython.long, swapped=cython.long, c=cython.long)
     cpdef check(self, now, long seen, out)

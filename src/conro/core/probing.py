@@ -144,9 +144,8 @@ class Prober:
     def pulse(self, now, c, sig):
         """A probing pulse with the sender's link signature arrived on c.  Returns the
         (empty) actions of on_probe: what it learns waits for the next tick."""
-        ev = self.last_ev
-        gap = now - ev[c]
-        ev[c] = now
+        gap = now - self.last_ev[c]
+        self.last_ev[c] = now
         if sig != self.heard[c]:
             self.hear(c, sig)
         # The gap since the last evidence, in pulse spacings, counts the pulses loss took
@@ -253,6 +252,16 @@ class Prober:
     def settled(self):
         """Whether probing has had time to find every neighbour (settle_ticks ticks)."""
         return self.ticks >= self.p.settle_ticks
+
+    # -- readable views for tests and tools ------------------------------------------------
+    def evidence(self):
+        """The local times of the latest evidence on each connector, then of the latest
+        communication on each (last_ev, as a list: NEVER for none)."""
+        return [self.last_ev[k] for k in range(8)]
+
+    def signatures(self):
+        """The link signature last heard on each connector (NO_SIG: none yet)."""
+        return [self.heard[c] for c in range(4)]
 
     # -- the machine -------------------------------------------------------------------------
     def state(self, c):

@@ -84,14 +84,14 @@ cpdef bint _fold_tick(World world, long i, Controller ci, t, step) except -1
 @cython.locals(nxt=cython.double, step=cython.double, last=cython.double, n=cython.long)
 cdef double _advance(World world, long k, double t) except? -1.0
 
-@cython.locals(alive=bytearray, c=cython.long, q=cython.long, j=cython.long)
+@cython.locals(alive=bytearray, c=cython.long, q=cython.long, j=cython.long, cj=Controller)
 cdef _spread(World world, long k, double last)
 
 cdef _unfold(World world, long k, double t)
 
 cdef _unfold_port(World world, long port, double t)
 
-@cython.locals(folded=bytearray, c=cython.long, q=cython.long)
+@cython.locals(folded=bytearray, c=cython.long, q=cython.long, cj=Controller)
 cdef _prepare(World world, long j, double t)
 
 @cython.locals(c=cython.long, q=cython.long)

@@ -741,7 +741,8 @@ def _spread(world: World, k: int, last: float) -> None:
         q = peer[k * 4 + c]
         if q >= 0 and alive[q >> 2]:
             j = q >> 2
-            world.ctl[j].prober.last_ev[q & 3] = last * world.rate[j]
+            cj = world.ctl[j]
+            cj.prober.last_ev[q & 3] = last * world.rate[j]
 
 
 def _unfold(world: World, k: int, t: float) -> None:
@@ -771,7 +772,8 @@ def _prepare(world: World, j: int, t: float) -> None:
     for c in range(4):
         q = peer[j * 4 + c]
         if q >= 0 and folded[q >> 2]:
-            world.ctl[j].prober.last_ev[c] = _advance(world, q >> 2, t) * world.rate[j]
+            cj = world.ctl[j]
+            cj.prober.last_ev[c] = _advance(world, q >> 2, t) * world.rate[j]
 
 
 def _unfold_unpulsed(world: World, i: int, t: float, mask: int) -> None:
