@@ -93,6 +93,30 @@ def test_the_queue_keeps_its_keys_in_arrays_only_when_compiled():
     assert (len(eng.tk), eng.n) == ((16, 1) if engine.KEYED else (0, 0))
 
 
+def test_the_state_kept_in_c_arrays_is_read_through_methods_only_when_compiled():
+    # The prober's evidence and signatures and the link's tokens and times are C arrays
+    # in the compiled build: not attributes from Python there (a public C array would
+    # hand out a list copy and drop its writes silently); the methods read them in both.
+    from conro.core.link import Link
+    from conro.core.params import LinkParams
+    from conro.core.probing import NEVER, NO_SIG, Prober
+    from conro.core.rng import Rng
+
+    params = LinkParams()
+    pr = Prober(params)
+    link = Link(None, params, pr.sigs, Rng(1))
+    built = conro.compiled()
+    for obj, module, names in (
+        (pr, "conro.core.probing", ("last_ev", "heard")),
+        (link, "conro.core.link", ("h", "t")),
+    ):
+        for name in names:
+            assert hasattr(obj, name) == (module not in built), name
+    pr.answered(2.5, 1, [])
+    assert pr.evidence() == [NEVER, 2.5] + [NEVER] * 6 and pr.signatures() == [NO_SIG] * 4
+    assert link.words() == [0] * 8 and link.times() == [0.0] * 8
+
+
 def test_no_compiled_module_in_the_source_tree_is_older_than_its_source():
     """An editable install imports the extension module even when its .py file has been
     edited since: make test rebuilds it first (the Makefile's EXT rule)."""

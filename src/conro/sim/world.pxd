@@ -6,8 +6,8 @@
 # loop (a scenario's integer time stays an int in the trace); the fold's tick schedule is
 # C doubles (the same IEEE doubles as Python's floats); module, connector and port numbers
 # and the counters are C integers (64 bits: far beyond any run); the per-module arrays
-# stay objects (they grow when a module is added during a run, which a buffer view held
-# on them would forbid).
+# stay objects (they grow when a module is added during a run), and the loop reads those
+# of numbers through C views of them, let go while a module is added (World._views).
 
 cimport cython
 from conro.core.controller cimport Controller
@@ -60,6 +60,12 @@ cdef class World:
     cdef public object _synced
     cdef public object boot_spread
     cdef public object body
+    # C views of rate, peer, fnext, flast and fstep (World._views)
+    cdef double[:] _rate
+    cdef long long[:] _peer
+    cdef double[:] _fnext
+    cdef double[:] _flast
+    cdef double[:] _fstep
 
     @cython.locals(eng=Engine, op=cython.long, port=cython.long, q=cython.long)
     cpdef _do(self, long i, t, acts)
@@ -68,31 +74,35 @@ cdef class World:
     @cython.locals(q=cython.long, kind=cython.long)
     cpdef _send(self, long i, t, long c, frame)
     @cython.locals(alive=bytearray, base=cython.long, c=cython.long, q=cython.long,
-                   j=cython.long)
+                   j=cython.long, peer="long long[:]")
     cpdef _pulse(self, long i, t, long mask, sigs)
 
 @cython.locals(eng=Engine, ci=Controller, cj=Controller, entry=tuple, ctl=list, alive=bytearray,
                pulsed=bytearray, fold=bint, n=cython.long,
                npulse=cython.long, kind=cython.long, i=cython.long, c=cython.long,
-               q=cython.long, j=cython.long, base=cython.long, mask=cython.long)
+               q=cython.long, j=cython.long, base=cython.long, mask=cython.long,
+               rate="double[:]", peer="long long[:]")
 cpdef long _loop(World world, until) except? -1
 
 @cython.locals(pr=Prober, alive=bytearray, folded=bytearray, pulsed=bytearray,
-               live=cython.long, n=cython.long, c=cython.long, q=cython.long, k=cython.long)
+               live=cython.long, n=cython.long, c=cython.long, q=cython.long, k=cython.long,
+               peer="long long[:]")
 cpdef bint _fold_tick(World world, long i, Controller ci, t, step) except -1
 
 @cython.locals(nxt=cython.double, step=cython.double, last=cython.double, n=cython.long)
 cdef double _advance(World world, long k, double t) except? -1.0
 
-@cython.locals(alive=bytearray, c=cython.long, q=cython.long, j=cython.long, cj=Controller)
+@cython.locals(alive=bytearray, c=cython.long, q=cython.long, j=cython.long, cj=Controller,
+               peer="long long[:]")
 cdef _spread(World world, long k, double last)
 
 cdef _unfold(World world, long k, double t)
 
 cdef _unfold_port(World world, long port, double t)
 
-@cython.locals(folded=bytearray, c=cython.long, q=cython.long, cj=Controller)
+@cython.locals(folded=bytearray, c=cython.long, q=cython.long, cj=Controller,
+               peer="long long[:]")
 cdef _prepare(World world, long j, double t)
 
-@cython.locals(c=cython.long, q=cython.long)
+@cython.locals(c=cython.long, q=cython.long, peer="long long[:]")
 cdef _unfold_unpulsed(World world, long i, double t, long mask)

@@ -160,6 +160,14 @@ class World:
         self.fstep = array("d")
         self.fpeers = bytearray()
         self.pulsed = bytearray()
+        # The per-module arrays of numbers the loop reads at every event, as it reads them:
+        # the arrays themselves here; C views of them in the compiled build (world.pxd),
+        # let go while a module is added (an array with a view held on it cannot grow).
+        self._rate: Any = None
+        self._peer: Any = None
+        self._fnext: Any = None
+        self._flast: Any = None
+        self._fstep: Any = None
         self.nfolded = 0
         self.folds = 0  # ticks that folded the ticks after them
         self.unfolds = 0  # folded modules made to tick for real again
@@ -173,16 +181,28 @@ class World:
         with gc_paused():
             for name in modules:
                 self._new_module(name, 0.0, start=True)
+            self._views()
             for link in links:
                 self._attach(*link, how="start")
             _age_young_objects()
         self.body.built()
 
     # -- building ----------------------------------------------------------------------
+    def _views(self) -> None:
+        """Take the views the loop reads the per-module arrays through (once they are
+        built, and again after a module is added)."""
+        self._rate = self.rate
+        self._peer = self.peer
+        self._fnext = self.fnext
+        self._flast = self.flast
+        self._fstep = self.fstep
+
     def _new_module(self, name: str, t: float, start: bool = False) -> int:
         old = self.index.get(name)
         if old is not None and self.present[old]:
             raise ValueError(f"module {name} already exists")
+        held = self._rate is not None  # (none while the world is being built)
+        self._rate = self._peer = self._fnext = self._flast = self._fstep = None
         i = len(self.names)
         self.body.new_module(i, name, start)
         self.names.append(name)
@@ -202,6 +222,8 @@ class World:
         self.fpeers.append(0)
         self.pulsed.append(0)
         self.engine.at(t + self.rng.uniform(0.0, self.boot_spread), EV_BOOT, i)
+        if held:
+            self._views()
         return i
 
     def _port(self, name: str, c: int) -> int:
@@ -342,7 +364,7 @@ class World:
         eng = self.engine
         for op, a, b in acts:
             if op == _TIMER:
-                eng.at(t + b / self.rate[i], EV_TIMER, i, a)
+                eng.at(t + b / self._rate[i], EV_TIMER, i, a)
             elif op == _LINE:
                 # A handshake edge is seen by the neighbour at the same instant (its polling
                 # delay is part of T3).  It waits in a first-in first-out queue until the
@@ -350,7 +372,7 @@ class World:
                 # before effects, at a fraction of a heap event's cost.
                 port = i * 4 + a
                 self.out_level[port] = b
-                q = self.peer[port]
+                q = self._peer[port]
                 if q >= 0:
                     self._edges.append((q, b))
             elif op == _PROBE:
@@ -417,9 +439,9 @@ class World:
         kind = frame[0] >> 2
         self.frames_by_kind[kind] = self.frames_by_kind.get(kind, 0) + 1
         self.bytes_by_kind[kind] = self.bytes_by_kind.get(kind, 0) + len(frame)
-        start = t + self.p.t3 / self.rate[i]  # the sender's preparation time, then data
+        start = t + self.p.t3 / self._rate[i]  # the sender's preparation time, then data
         self.obs.frame_sent(start, i, c, frame)
-        q = self.peer[i * 4 + c]
+        q = self._peer[i * 4 + c]
         if q < 0 or not self.alive[q >> 2]:
             return
         if self.loss and self.rng.random() < self.loss:
@@ -439,7 +461,7 @@ class World:
                 j = q >> 2
                 if self.alive[j]:
                     _prepare(self, j, t)
-                    more = self.ctl[j].on_line(t * self.rate[j], q & 3, level)
+                    more = self.ctl[j].on_line(t * self._rate[j], q & 3, level)
                     if more:
                         self._do(j, t, more)
         finally:
@@ -447,7 +469,7 @@ class World:
 
     def _pulse(self, i: int, t: float, mask: int, sigs: Sequence[int]) -> None:
         """Pulses of a PROBE action outside the tick's fast path (written out in _run)."""
-        peer = self.peer
+        peer = self._peer
         alive = self.alive
         base = i * 4
         loss = self.loss
@@ -466,7 +488,7 @@ class World:
                     self.pulses_lost += 1
                     continue
                 self._pulses += 1
-                acts = self.ctl[j].on_probe(t * self.rate[j], q & 3, sigs[c])
+                acts = self.ctl[j].on_probe(t * self._rate[j], q & 3, sigs[c])
                 if acts:
                     self._do(j, t, acts)
 
@@ -548,9 +570,9 @@ def _loop(world: World, until: float) -> int:
     world.pxd)."""
     eng = world.engine
     ctl = world.ctl
-    rate = world.rate
+    rate = world._rate
     alive = world.alive
-    peer = world.peer
+    peer = world._peer
     rnd = world.rng.random
     pulsed = world.pulsed
     fold = world.fold
@@ -625,7 +647,12 @@ def _loop(world: World, until: float) -> int:
                     if mask != 15 and world.nfolded:
                         _unfold_unpulsed(world, i, t, mask)
         elif kind == EV_WORLD:
+            # A module added grows the arrays, which a view held on them forbids: the
+            # loop lets its own go meanwhile.
+            rate = peer = None
             world._apply(t, a, b)
+            rate = world._rate
+            peer = world._peer
         elif alive[i]:
             if kind == EV_FRAME:
                 src, data = b
@@ -684,7 +711,7 @@ def _fold_tick(world: World, i: int, ci: Controller, t: float, step: float) -> b
         return False
     if world.loss:
         return False
-    peer = world.peer
+    peer = world._peer
     alive = world.alive
     folded = world.folded
     pulsed = world.pulsed
@@ -706,9 +733,9 @@ def _fold_tick(world: World, i: int, ci: Controller, t: float, step: float) -> b
     folded[i] = 1
     world.nfolded += 1
     world.folds += 1
-    world.fnext[i] = t + step
-    world.flast[i] = t
-    world.fstep[i] = step
+    world._fnext[i] = t + step
+    world._flast[i] = t
+    world._fstep[i] = step
     world.fpeers[i] = n
     return True
 
@@ -716,18 +743,18 @@ def _fold_tick(world: World, i: int, ci: Controller, t: float, step: float) -> b
 def _advance(world: World, k: int, t: float) -> float:
     """Folded module k's ticks up to and including time t, counted as the events and
     pulses they stand for; returns the time of the latest (or of the tick that folded)."""
-    nxt = world.fnext[k]
+    nxt = world._fnext[k]
     if nxt > t:
-        return world.flast[k]
-    step = world.fstep[k]
+        return world._flast[k]
+    step = world._fstep[k]
     last = nxt
     n = 0
     while nxt <= t:
         last = nxt
         nxt += step  # the very addition the tick's TIMER makes (t + tick / rate)
         n += 1
-    world.fnext[k] = nxt
-    world.flast[k] = last
+    world._fnext[k] = nxt
+    world._flast[k] = last
     world._events += n
     world._pulses += n * world.fpeers[k]
     return last
@@ -735,14 +762,14 @@ def _advance(world: World, k: int, t: float) -> float:
 
 def _spread(world: World, k: int, last: float) -> None:
     """Folded module k's latest pulse, at `last`, as its neighbours' evidence."""
-    peer = world.peer
+    peer = world._peer
     alive = world.alive
     for c in range(4):
         q = peer[k * 4 + c]
         if q >= 0 and alive[q >> 2]:
             j = q >> 2
             cj = world.ctl[j]
-            cj.prober.last_ev[q & 3] = last * world.rate[j]
+            cj.prober.last_ev[q & 3] = last * world._rate[j]
 
 
 def _unfold(world: World, k: int, t: float) -> None:
@@ -751,7 +778,7 @@ def _unfold(world: World, k: int, t: float) -> None:
     world.folded[k] = 0
     world.nfolded -= 1
     world.unfolds += 1
-    world.engine.at(world.fnext[k], EV_TIMER, k, TICK)
+    world.engine.at(world._fnext[k], EV_TIMER, k, TICK)
 
 
 def _unfold_port(world: World, port: int, t: float) -> None:
@@ -767,19 +794,19 @@ def _prepare(world: World, j: int, t: float) -> None:
         _unfold(world, j, t)
     if not world.nfolded:
         return
-    peer = world.peer
+    peer = world._peer
     folded = world.folded
     for c in range(4):
         q = peer[j * 4 + c]
         if q >= 0 and folded[q >> 2]:
             cj = world.ctl[j]
-            cj.prober.last_ev[c] = _advance(world, q >> 2, t) * world.rate[j]
+            cj.prober.last_ev[c] = _advance(world, q >> 2, t) * world._rate[j]
 
 
 def _unfold_unpulsed(world: World, i: int, t: float, mask: int) -> None:
     """Module i's tick at t pulsed only `mask`: its folded neighbours on the others will
     not hear it one spacing on, so they tick for real."""
-    peer = world.peer
+    peer = world._peer
     for c in range(4):
         if not mask >> c & 1:
             q = peer[i * 4 + c]
