@@ -1,14 +1,17 @@
 # Cython declarations for controller.py (the optional compiled build, setup.py).  The .py
 # file is the source and runs as it is on CPython and MicroPython; this only makes the
 # controller an extension type whose attributes are C fields, and lets it call its prober
-# and its own methods directly.  Only the prober is typed (tests give the other layers
-# stand-ins); numbers stay Python objects.
+# and its own methods directly.  The prober, the link and the negotiation are typed (tests
+# give the layers around them stand-ins); numbers stay Python objects.
 
+cimport cython
+from conro.core.params cimport LinkParams
 from conro.core.link cimport Link
+from conro.core.negotiation cimport Negotiation
 from conro.core.probing cimport Prober
 
 cdef class Controller:
-    cdef public object p
+    cdef public LinkParams p
     cdef public object rng
     cdef public Link link
     cdef public Prober prober
@@ -17,7 +20,7 @@ cdef class Controller:
     cdef public object sent
     cdef public object received
     cdef public object bad_frames
-    cdef public object neg
+    cdef public Negotiation neg
     cdef public object rules
     cdef public object runner
     cdef public object plan
@@ -28,15 +31,21 @@ cdef class Controller:
 
     cpdef start(self, now)
     cpdef on_tick(self, now)
+    @cython.locals(link=Link)
     cpdef on_timer(self, now, key)
     cpdef bint timer_armed(self, key) except -1
+    @cython.locals(link=Link)
     cpdef on_line(self, now, c, level)
+    @cython.locals(link=Link)
     cpdef on_frame(self, now, c, data)
     cpdef _tick_changed(self, now, seen, acts)
-    cpdef _link(self)
+    cpdef Link _link(self)
+    cpdef Negotiation _neg(self)
     cpdef link_signed(self, c, sig)
     cpdef link_evidence(self, now, c)
     cpdef link_delivered(self, now, c, kind)
     cpdef link_received(self, now, c, kind, payload)
     cpdef link_stamp(self, now, kind, payload, transit)
     cpdef link_absent(self, now, c)
+    @cython.locals(link=Link)
+    cpdef send_message(self, now, c, kind, payload, out)

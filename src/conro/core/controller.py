@@ -156,7 +156,10 @@ class Controller:
         token = key_token(key)
         out = self._out = []
         if slot < SLOT_PROBE:
-            (self.link or self._link()).on_timer(now, slot, token, out)
+            link = self.link
+            if link is None:
+                link = self._link()
+            link.on_timer(now, slot, token, out)
         elif slot == SLOT_BEHAVIOUR:
             if self.runner is not None:
                 self.runner.on_timer(now, token, out)
@@ -182,13 +185,19 @@ class Controller:
     def on_line(self, now, c, level):
         """The neighbour's handshake line on c changed (link.py)."""
         out = self._out = []
-        (self.link or self._link()).on_line(now, c, level, out)
+        link = self.link
+        if link is None:
+            link = self._link()
+        link.on_line(now, c, level, out)
         return out
 
     def on_frame(self, now, c, data):
         """A frame arrived on c (link.py decodes it, drops copies, acknowledges)."""
         out = self._out = []
-        (self.link or self._link()).on_frame(now, c, data, out)
+        link = self.link
+        if link is None:
+            link = self._link()
+        link.on_frame(now, c, data, out)
         return out
 
     def on_task(self, now, task):
@@ -270,7 +279,10 @@ class Controller:
 
     def send_message(self, now, c, kind, payload, out):
         """Queue a message of `kind` to the neighbour on c (for the layers above)."""
-        (self.link or self._link()).send(now, c, kind, payload, out)
+        link = self.link
+        if link is None:
+            link = self._link()
+        link.send(now, c, kind, payload, out)
 
     def _link(self):
         """This module's link layer, made on its first communication."""
@@ -348,7 +360,9 @@ class Controller:
         elif kind == K_START:
             m = decode_start(payload)
             if m is not None:
-                self._neg().on_start(now, c, *m, out)
+                self._neg().on_start(
+                    now, c, m[0], m[1], m[2], m[3], m[4], m[5], m[6], m[7], m[8], m[9], out
+                )
                 return
         elif kind == K_SYNC:
             m = decode_sync(payload)

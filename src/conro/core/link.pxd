@@ -7,13 +7,14 @@
 # read them.
 
 cimport cython
+from conro.core.params cimport LinkParams
 
 # The table's width (events per state), read at every dispatch: a C constant.
 cdef long _EVENTS
 
 cdef class Link:
     cdef public object up
-    cdef public object p
+    cdef public LinkParams p
     cdef public object rng
     cdef public object sigs
     cdef public bytearray b
@@ -30,3 +31,22 @@ cdef class Link:
     cpdef bint armed(self, long c, token) except -1
     @cython.locals(state=cython.long)
     cpdef _fire(self, now, long c, long event, out)
+    # the table's guards and actions, and their helpers: called from _fire through the
+    # table (as Python callables) and from one another (directly)
+    cpdef _after_last_byte(self, now, long c)
+    cpdef _line_held_dead(self, now, long c)
+    cpdef _nothing(self, now, long c, out)
+    cpdef _answer(self, now, long c, out)
+    cpdef _request(self, now, long c, out)
+    cpdef _answer_pending(self, now, long c, out)
+    cpdef _transmit(self, now, long c, out)
+    cpdef _take(self, now, long c, out)
+    cpdef _absent(self, now, long c, out)
+    cpdef _delivered(self, now, long c, out)
+    cpdef _retry(self, now, long c, out)
+    cpdef _acknowledge(self, now, long c, out)
+    cpdef _wait_out(self, now, long c, out)
+    cpdef _resume(self, now, long c, out)
+    cpdef _timer(self, now, long c, delay, out)
+    cpdef _pop(self, long c)
+    cpdef _drop_queue(self, long c)

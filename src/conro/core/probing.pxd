@@ -10,9 +10,10 @@
 # evidence() and signatures() read them.
 
 cimport cython
+from conro.core.params cimport LinkParams
 
 cdef class Prober:
-    cdef public object p
+    cdef public LinkParams p
     cdef public long topo
     cdef public long suspect
     cdef double last_ev[8]

@@ -11,6 +11,7 @@
 
 cimport cython
 from conro.core.controller cimport Controller
+from conro.core.params cimport LinkParams
 from conro.core.probing cimport Prober
 from conro.sim.engine cimport Engine
 
@@ -21,7 +22,7 @@ cdef long _TIMER, _LINE, _PROBE, _SEND, _NOTE, _JOINT, _DOCK, _UNDOCK, _SENSE
 cdef long TICK
 
 cdef class World:
-    cdef public object p
+    cdef public LinkParams p
     cdef public object rules
     cdef public object seed
     cdef public Engine engine
@@ -69,7 +70,7 @@ cdef class World:
 
     @cython.locals(eng=Engine, op=cython.long, port=cython.long, q=cython.long)
     cpdef _do(self, long i, t, acts)
-    @cython.locals(q=cython.long, j=cython.long)
+    @cython.locals(q=cython.long, j=cython.long, cj=Controller)
     cpdef _drain(self, t)
     @cython.locals(q=cython.long, kind=cython.long)
     cpdef _send(self, long i, t, long c, frame)

@@ -461,7 +461,8 @@ class World:
                 j = q >> 2
                 if self.alive[j]:
                     _prepare(self, j, t)
-                    more = self.ctl[j].on_line(t * self._rate[j], q & 3, level)
+                    cj = self.ctl[j]
+                    more = cj.on_line(t * self._rate[j], q & 3, level)
                     if more:
                         self._do(j, t, more)
         finally:
