@@ -60,6 +60,19 @@ class OptionalBuildExt(build_ext):
             super().run()
         except (CCompilerError, CompileError, ExecError, PlatformError) as e:
             _warn(f"cannot build C extensions ({e})")
+            self.extensions = []
+        if self.inplace:
+            self._remove_stale()
+
+    def _remove_stale(self) -> None:
+        """Remove the in-place builds of the modules this build left pure: an older build
+        of a module left in the source tree would be imported instead of its source."""
+        built = {ext.name for ext in self.extensions}
+        for name in MODULES:
+            path = self.get_ext_fullpath(name)
+            if name not in built and os.path.exists(path):
+                os.remove(path)
+                print(f"conro: removed {path}, an older build of {name}", file=sys.stderr)
 
     def build_extensions(self) -> None:
         # One by one; what fails leaves the list, so that nothing later (the copy into the
