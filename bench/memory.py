@@ -1,0 +1,91 @@
+"""Benchmark: a module's live memory, by what holds it (issue: performance).
+
+bench/scale.py's random tree (seed 1) of `--size` modules with the `move` task at t = 2
+(until 10) is loaded, and its world built and run under tracemalloc: the bytes per module
+still allocated after building the world and after the run (what the loaded scenario
+holds is not counted: it was allocated before), and, for one module that took part in the
+negotiation, the size of each object the module's state is made of (`sys.getsizeof`: the
+object itself; what its fields point to is listed on its own line).  The peak resident size
+of a whole `conro run` is bench/scale.py's.
+
+    python bench/memory.py                  # 20,000 modules (half a minute)
+    python bench/memory.py --size 100000
+"""
+
+import argparse
+import gc
+import sys
+import tempfile
+import tracemalloc
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from scale import write_scenario  # noqa: E402
+
+
+def parts(ctl):
+    """(what, bytes) of the objects one module's controller state is made of."""
+    pr, link, neg = ctl.prober, ctl.link, ctl.neg
+    rows = [
+        ("controller", sys.getsizeof(ctl)),
+        ("its generator", sys.getsizeof(ctl.rng)),
+        ("its on_probe (a bound method)", sys.getsizeof(ctl.on_probe)),
+        ("prober", sys.getsizeof(pr)),
+        (
+            "the prober's signatures (a tuple of 4 ints)",
+            sys.getsizeof(pr.sigs) + sum(sys.getsizeof(s) for s in pr.sigs),
+        ),
+    ]
+    if link is not None:
+        rows += [("link", sys.getsizeof(link)), ("the link's bytearray", sys.getsizeof(link.b))]
+    if neg is not None:
+        rows += [
+            ("negotiation", sys.getsizeof(neg)),
+            ("its remote bytearray", sys.getsizeof(neg.remote)),
+        ]
+    return rows
+
+
+def observed(obs):
+    """Bytes of the observer's records (each tuple and its detail) and start times."""
+    size = sys.getsizeof(obs.records) + sys.getsizeof(obs.started)
+    size += sum(sys.getsizeof(r) + sys.getsizeof(r[3]) for r in obs.records)
+    return size + sum(sys.getsizeof(v) + sys.getsizeof(v[0]) for v in obs.started.values())
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--size", type=int, default=20000)
+    args = ap.parse_args()
+    import conro
+    import conro.scenario.run as run
+    from conro.scenario import load_scenario
+
+    n = args.size
+    with tempfile.TemporaryDirectory() as folder:
+        loaded = load_scenario(write_scenario(folder, n, 2.0, 10.0, "yaml"))
+    gc.collect()
+    tracemalloc.start()
+    before = tracemalloc.get_traced_memory()[0]
+    world = run._world(loaded, False, None)
+    built = tracemalloc.get_traced_memory()[0]
+    make_world = run._world
+    run._world = lambda *a: world  # run_scenario runs this very world
+    try:
+        run.run_scenario(loaded)
+    finally:
+        run._world = make_world
+    after = tracemalloc.get_traced_memory()[0]
+    tracemalloc.stop()
+    print(f"{n:,} modules, task at 2 ({conro.build()}): live bytes per module")
+    print(f"  made with the world  {(built - before) / n:8.0f}")
+    print(f"  made during the run  {(after - built) / n:8.0f}")
+    print(f"  in all               {(after - before) / n:8.0f}")
+    print(f"  of it, the observer's  {observed(world.obs) / n:6.0f}  (records kept, start times)")
+    print("one module's objects (bytes each):")
+    for what, size in parts(world.ctl[n // 2]):
+        print(f"  {what:45s} {size:5d}")
+
+
+if __name__ == "__main__":
+    main()
