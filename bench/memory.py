@@ -58,8 +58,7 @@ def main():
     ap.add_argument("--size", type=int, default=20000)
     args = ap.parse_args()
     import conro
-    import conro.scenario.run as run
-    from conro.scenario import load_scenario
+    from conro.scenario import load_scenario, run_scenario
 
     n = args.size
     with tempfile.TemporaryDirectory() as folder:
@@ -67,16 +66,15 @@ def main():
     gc.collect()
     tracemalloc.start()
     before = tracemalloc.get_traced_memory()[0]
-    world = run._world(loaded, False, None)
-    built = tracemalloc.get_traced_memory()[0]
-    make_world = run._world
-    run._world = lambda *a: world  # run_scenario runs this very world
-    try:
-        run.run_scenario(loaded)
-    finally:
-        run._world = make_world
+    marks = []  # the traced bytes once the world is built: run_scenario's setup hook
+
+    def built_world(world):
+        marks.append(tracemalloc.get_traced_memory()[0])
+
+    world = run_scenario(loaded, setup=built_world).world
     after = tracemalloc.get_traced_memory()[0]
     tracemalloc.stop()
+    built = marks[0]
     print(f"{n:,} modules, task at 2 ({conro.build()}): live bytes per module")
     print(f"  made with the world  {(built - before) / n:8.0f}")
     print(f"  made during the run  {(after - built) / n:8.0f}")

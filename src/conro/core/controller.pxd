@@ -4,7 +4,6 @@
 # and its own methods directly.  The prober, the link and the negotiation are typed (tests
 # give the layers around them stand-ins); numbers stay Python objects.
 
-cimport cython
 from conro.core.params cimport LinkParams
 from conro.core.link cimport Link
 from conro.core.negotiation cimport Negotiation
@@ -31,12 +30,9 @@ cdef class Controller:
 
     cpdef start(self, now)
     cpdef on_tick(self, now)
-    @cython.locals(link=Link)
     cpdef on_timer(self, now, key)
     cpdef bint timer_armed(self, key) except -1
-    @cython.locals(link=Link)
     cpdef on_line(self, now, c, level)
-    @cython.locals(link=Link)
     cpdef on_frame(self, now, c, data)
     cpdef _tick_changed(self, now, seen, acts)
     cpdef Link _link(self)
@@ -47,5 +43,4 @@ cdef class Controller:
     cpdef link_received(self, now, c, kind, payload)
     cpdef link_stamp(self, now, kind, payload, transit)
     cpdef link_absent(self, now, c)
-    @cython.locals(link=Link)
     cpdef send_message(self, now, c, kind, payload, out)

@@ -156,10 +156,7 @@ class Controller:
         token = key_token(key)
         out = self._out = []
         if slot < SLOT_PROBE:
-            link = self.link
-            if link is None:
-                link = self._link()
-            link.on_timer(now, slot, token, out)
+            self._link().on_timer(now, slot, token, out)
         elif slot == SLOT_BEHAVIOUR:
             if self.runner is not None:
                 self.runner.on_timer(now, token, out)
@@ -185,19 +182,13 @@ class Controller:
     def on_line(self, now, c, level):
         """The neighbour's handshake line on c changed (link.py)."""
         out = self._out = []
-        link = self.link
-        if link is None:
-            link = self._link()
-        link.on_line(now, c, level, out)
+        self._link().on_line(now, c, level, out)
         return out
 
     def on_frame(self, now, c, data):
         """A frame arrived on c (link.py decodes it, drops copies, acknowledges)."""
         out = self._out = []
-        link = self.link
-        if link is None:
-            link = self._link()
-        link.on_frame(now, c, data, out)
+        self._link().on_frame(now, c, data, out)
         return out
 
     def on_task(self, now, task):
@@ -279,10 +270,7 @@ class Controller:
 
     def send_message(self, now, c, kind, payload, out):
         """Queue a message of `kind` to the neighbour on c (for the layers above)."""
-        link = self.link
-        if link is None:
-            link = self._link()
-        link.send(now, c, kind, payload, out)
+        self._link().send(now, c, kind, payload, out)
 
     def _link(self):
         """This module's link layer, made on its first communication."""

@@ -5,8 +5,8 @@
 # could grow without bound (lost) and the times handed in stay Python objects (but tick's
 # `now`, a C double that is only compared).  pulse stays a def: the controller hands it to
 # the host as a bound method.  The evidence times and the signatures heard are C arrays in
-# the object (no array objects of their own: one cache line and two allocations fewer per
-# module); they are not attributes from Python (a list copy would take writes silently):
+# the object (no array objects of their own: four allocations fewer per module, and C
+# reads); they are not attributes from Python (a list copy would take writes silently):
 # evidence() and signatures() read them.
 
 cimport cython
