@@ -47,10 +47,8 @@ def parts(ctl):
 
 
 def observed(obs):
-    """Bytes of the observer's records (each tuple and its detail) and start times."""
-    size = sys.getsizeof(obs.records) + sys.getsizeof(obs.started)
-    size += sum(sys.getsizeof(r) + sys.getsizeof(r[3]) for r in obs.records)
-    return size + sum(sys.getsizeof(v) + sys.getsizeof(v[0]) for v in obs.started.values())
+    """Bytes of the observer's records and start times (Observer.nbytes)."""
+    return obs.nbytes()
 
 
 def main():

@@ -422,7 +422,7 @@ def run_storm(storm):
         depth = max(depth, nx.diameter(robot.graph().subgraph(comp)))
     # Recovery: until the last live module started its behaviour in step.
     live = [world.index[m] for m in robot.live()]
-    starts = [world.obs.started[i][0] for i in live if i in world.obs.started]
+    starts = [t for t, _ in map(world.obs.started, live) if t is not None]
     out["recovery"] = max(0.0, max(starts, default=last) - last)
     out["depth"] = depth
     out["bound"] = recovery_bound(LinkParams(), loss, depth)

@@ -122,3 +122,38 @@ def _umask():
     mask = os.umask(0)
     os.umask(mask)
     return mask
+
+
+def test_the_result_and_trace_files_are_written_in_pieces_with_the_api_s_bytes(tmp_path):
+    # The CLI streams them (cli/files.py: stream_atomic) so that a big robot's text is never
+    # held whole; the bytes are still json.dumps's with an indent of 2, and the trace's.
+    import json
+
+    from conro.scenario import run_scenario
+
+    out, trace = tmp_path / "r.json", tmp_path / "t.jsonl"
+    assert main(["run", "snake-cut", "--out", str(out), "--trace", str(trace)]) == 0
+    from conro.cli.scenarios import shipped
+
+    result = run_scenario(shipped("snake-cut"), trace=True)
+    assert out.read_text() == json.dumps(result.to_dict(), indent=2) + "\n" == result.to_json()
+    assert trace.read_text() == result.world.obs.jsonl()
+    assert trace.read_text().count("\n") == len(result.world.obs.records)
+
+
+def test_a_text_written_in_pieces_is_whole_or_not_there(tmp_path):
+    from conro.cli.files import stream_atomic
+
+    def pieces(fail):
+        for k in range(10_000):
+            if fail and k == 5000:
+                raise RuntimeError("cut off")
+            yield f"{k}\n"
+
+    path = tmp_path / "x.txt"
+    with pytest.raises(RuntimeError):
+        stream_atomic(path, pieces(fail=True))
+    assert list(tmp_path.iterdir()) == []
+    stream_atomic(path, pieces(fail=False))
+    assert path.read_text() == "".join(f"{k}\n" for k in range(10_000))
+    assert [p.name for p in tmp_path.iterdir()] == ["x.txt"]

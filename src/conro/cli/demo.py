@@ -18,7 +18,7 @@ from typing import Any
 from rich.console import Console
 
 from conro.cli.errors import UsageError
-from conro.cli.files import save_atomic, write_atomic
+from conro.cli.files import save_atomic, stream_atomic, write_atomic
 from conro.cli.progress import progress_bar
 from conro.cli.run import summary
 from conro.scenario import Result, run_scenario
@@ -47,8 +47,8 @@ def run(args: argparse.Namespace) -> int:
         result = run_scenario(scenario_text(), trace=True, progress=bar)
     summary(result, console)
     outdir.mkdir(parents=True, exist_ok=True)
-    write_atomic(outdir / "result.json", result.to_json())
-    write_atomic(outdir / "trace.jsonl", result.world.obs.jsonl())
+    stream_atomic(outdir / "result.json", result.json_chunks())
+    stream_atomic(outdir / "trace.jsonl", result.world.obs.lines())
     pictures = draw_epochs(result, outdir)
     pictures.append(draw_timeline(result, outdir / "timeline.png"))
     written = ["result.json", "trace.jsonl"] + [p.name for p in pictures]
@@ -90,7 +90,7 @@ def physics(outdir: Path, console: Console) -> tuple[Result | None, Path | None,
         with progress_bar(console, "physics") as bar:
             result = run_scenario(scenario_text(), trace=True, physics=True, progress=bar)
     summary(result, console)
-    write_atomic(outdir / "physics.json", result.to_json())
+    stream_atomic(outdir / "physics.json", result.json_chunks())
     written = ["physics.json"]
     if video is not None:
         save_atomic(outdir / "frame.png", lambda p: _still(result.stills[STILL], p))

@@ -3,7 +3,7 @@ the usual umask; a temporary file alone would be 0600)."""
 
 import os
 import tempfile
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 from pathlib import Path
 
 
@@ -16,6 +16,26 @@ def _mode() -> int:
 def write_atomic(path: str | os.PathLike[str], text: str) -> None:
     """Write text to path through a temporary file, so that no half file is ever left."""
     save_atomic(path, lambda tmp: tmp.write_text(text, encoding="utf-8"))
+
+
+def stream_atomic(path: str | os.PathLike[str], chunks: Iterable[str]) -> None:
+    """write_atomic for a text made piece by piece (a big robot's result or trace): the
+    whole text is never held at once, only a batch of its pieces."""
+
+    def write(tmp: Path) -> None:
+        with open(tmp, "w", encoding="utf-8") as fh:
+            batch: list[str] = []
+            for chunk in chunks:
+                batch.append(chunk)
+                if len(batch) == _BATCH:
+                    fh.write("".join(batch))
+                    batch.clear()
+            fh.write("".join(batch))
+
+    save_atomic(path, write)
+
+
+_BATCH = 4096  # pieces a write: few enough to hold, many enough to keep writes few
 
 
 def save_atomic(path: str | os.PathLike[str], draw: Callable[[Path], object]) -> None:

@@ -14,7 +14,7 @@ from rich.markup import escape
 from rich.table import Table
 
 from conro.cli.errors import UsageError
-from conro.cli.files import write_atomic
+from conro.cli.files import stream_atomic, write_atomic
 from conro.cli.progress import progress_bar
 from conro.cli.scenarios import shipped
 from conro.model._bulk import gc_paused
@@ -125,10 +125,10 @@ def _outputs(args: argparse.Namespace, result: Result, console: Console) -> int:
     """The summary table, then every file asked for; the exit code."""
     summary(result, console)
     if args.out:
-        write_atomic(args.out, result.to_json())
+        stream_atomic(args.out, result.json_chunks())
         console.print(f"result: {args.out}")
     if args.trace:
-        write_atomic(args.trace, result.world.obs.jsonl())
+        stream_atomic(args.trace, result.world.obs.lines())
         console.print(f"trace: {args.trace}")
     if args.video:
         console.print(f"video: {args.video}")

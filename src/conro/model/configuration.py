@@ -11,6 +11,7 @@ mutated once a Configuration is built, so derived configurations share the untou
 ones (copy-on-write).
 """
 
+import sys
 from collections.abc import Iterable, Iterator, Mapping
 from typing import Any, NoReturn
 
@@ -50,6 +51,7 @@ class Configuration:
         with gc_paused():
             for name in modules:
                 check_module_name(name)
+                name = sys.intern(name)  # the links' ends are too (links.py)
                 if name in slots:
                     raise ConfigurationError(f"duplicate module name {name!r}")
                 slots[name] = [None, None, None, None]

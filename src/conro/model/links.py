@@ -6,6 +6,7 @@ Storing it that way makes each physical link have exactly one representation, an
 canonical text is written male end first: "m1.f-m2.b".
 """
 
+import sys
 from typing import NamedTuple
 
 from conro.core.ports import NAMES
@@ -92,6 +93,9 @@ def _split_end(text: str, end: str) -> tuple[str, str]:
             "e.g. 'm1.f-m2.b'"
         )
     module, connector = end.split(".")
+    # interned, so that the links of a big robot share their ends' names with its module
+    # list instead of each holding copies (two strings a link)
+    module = sys.intern(module)
     if not is_module_name(module):
         raise ConfigurationError(f"link {text!r} has an invalid module name {module!r}")
     if connector not in LETTERS:

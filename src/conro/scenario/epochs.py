@@ -57,7 +57,7 @@ def describe(world: World, comp: Sequence[int], rules: RuleTable) -> dict[str, A
     started = world.obs.started
     last: float | None = None
     for i in comp:
-        t, index = started.get(i, (None, None))
+        t, index = started(i)
         entry["behaviors"][names[i]] = rules.behaviours[index][0] if index is not None else None
         if t is not None:
             last = t if last is None or t > last else last

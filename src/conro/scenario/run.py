@@ -2,7 +2,7 @@
 
 import json
 import os
-from collections.abc import Callable, Collection, Iterable
+from collections.abc import Callable, Collection, Iterable, Iterator
 from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
@@ -72,7 +72,13 @@ class Result:
         return out
 
     def to_json(self) -> str:
-        return json.dumps(self.to_dict(), indent=2) + "\n"
+        return "".join(self.json_chunks())
+
+    def json_chunks(self) -> Iterator[str]:
+        """to_json's text in pieces, for writing a big robot's result without holding it
+        whole (json.dumps with an indent makes all the pieces first, then joins them)."""
+        yield from json.JSONEncoder(indent=2).iterencode(self.to_dict())
+        yield "\n"
 
 
 def _schedule(world: World, loaded: Loaded) -> None:

@@ -9,6 +9,8 @@ read any of it.
 
 import json
 import os
+import sys
+from array import array
 from collections.abc import Iterable, Iterator
 from typing import TYPE_CHECKING, Any, cast
 
@@ -24,6 +26,8 @@ def mask_letters(mask: int) -> str:
 
 
 _CONNECTOR_NOTES = ("absent", "suspect", "bad_frame", "frame_lost")
+# a topology note's (old mask, new mask), one tuple for each of the 256 pairs
+_MASK_PAIRS = tuple((old, new) for old in range(16) for new in range(16))
 
 
 class Observer:
@@ -36,12 +40,21 @@ class Observer:
         self.frames = frames
         self.joints = joints
         self.keep = None if notes is None else frozenset(notes)
-        # (t, module number or -1 for the world, what, detail)
-        self.records: list[tuple[float, int, str, Any]] = []
+        # The records (t, module number or -1 for the world, what, detail), kept by column
+        # (`records` makes the tuples on demand): a tuple and a float object a record would
+        # be about 100 bytes, and a big robot keeps two or three records a module.
+        self._t = array("d")
+        self._i = array("l")
+        self._what = array("B")  # index into _kinds
+        self._detail: list[Any] = []
+        self._kinds: list[str] = []
+        self._code: dict[str, int] = {}
         self.last: dict[str, float] = {}
         self.counts: dict[str, int] = {}
-        # module number -> (time its behaviour starts, behaviour index)
-        self.started: dict[int, tuple[float, int]] = {}
+        # by module number: the time its behaviour starts and the behaviour's index (-1:
+        # none yet); see started()
+        self._start_t = array("d")
+        self._start_b = array("l")
         # message kind -> frames sent again after a missing acknowledgement (the world's
         # frame counts include them): frames minus these are messages
         self.retried: dict[int, int] = {}
@@ -53,32 +66,87 @@ class Observer:
     # -- from the world ------------------------------------------------------------------
     def note(self, t: float, i: int, what: str, detail: Any) -> None:
         if what == "behaviour":
-            self.started[i] = (t + detail[2], detail[0])
+            self._started(i, t + detail[2], detail[0])
         elif what == "retry":
             self.retried[detail[1]] = self.retried.get(detail[1], 0) + 1
+        elif what == "topology":
+            detail = _MASK_PAIRS[detail[0] << 4 | detail[1]]  # shared: one fewer tuple kept
         self.last[what] = t
         self.counts[what] = self.counts.get(what, 0) + 1
         if self.keep is None or what in self.keep:
-            self.records.append((t, i, what, detail))
+            self._keep(t, i, what, detail)
 
     def world(self, t: float, what: str, arg: Any) -> None:
-        self.records.append((t, -1, what, arg))
+        self._keep(t, -1, what, arg)
 
     def frame_sent(self, t: float, i: int, c: int, data: bytes | bytearray) -> None:
         if self.frames:
-            self.records.append((t, i, "frame_sent", (c, len(data))))
+            self._keep(t, i, "frame_sent", (c, len(data)))
 
     def frame_lost(self, t: float, i: int, c: int) -> None:
         if self.frames:
-            self.records.append((t, i, "frame_lost", c))
+            self._keep(t, i, "frame_lost", c)
 
     def frame_arrived(self, t: float, i: int, c: int, data: bytes | bytearray) -> None:
         if self.frames:
-            self.records.append((t, i, "frame_arrived", (c, len(data))))
+            self._keep(t, i, "frame_arrived", (c, len(data)))
 
     def joint(self, t: float, i: int, joint: int, step: int) -> None:
         if self.joints:
-            self.records.append((t, i, "joint", (joint, step)))
+            self._keep(t, i, "joint", (joint, step))
+
+    def _keep(self, t: float, i: int, what: str, detail: Any) -> None:
+        code = self._code.get(what)
+        if code is None:
+            code = self._code[what] = len(self._kinds)
+            self._kinds.append(what)
+        self._t.append(t)
+        self._i.append(i)
+        self._what.append(code)
+        self._detail.append(detail)
+
+    def _started(self, i: int, t: float, index: int) -> None:
+        grow = i + 1 - len(self._start_b)
+        if grow > 0:
+            self._start_t.extend(array("d", (0.0,)) * grow)
+            self._start_b.extend(array("l", (-1,)) * grow)
+        self._start_t[i] = t
+        self._start_b[i] = index
+
+    # -- questions -----------------------------------------------------------------------
+    @property
+    def records(self) -> list[tuple[float, int, str, Any]]:
+        """The kept records (t, module number or -1 for the world, what, detail) in the
+        order they happened: a new list each time, made from the columns."""
+        kinds = self._kinds
+        return [
+            (t, i, kinds[w], d)
+            for t, i, w, d in zip(self._t, self._i, self._what, self._detail, strict=True)
+        ]
+
+    def __len__(self) -> int:
+        """The number of records kept."""
+        return len(self._detail)
+
+    def nbytes(self) -> int:
+        """Bytes the records and start times hold: their columns, and each record's detail
+        that is its own (not a shared small int, None or a shared mask pair)."""
+        cols = (self._t, self._i, self._what, self._detail, self._start_t, self._start_b)
+        shared = {id(x) for x in _MASK_PAIRS}
+        own = (d for d in self._detail if d is not None and id(d) not in shared)
+        return sum(map(sys.getsizeof, cols)) + sum(
+            sys.getsizeof(d) + sum(sys.getsizeof(v) for v in d if type(v) is float)
+            if type(d) is tuple
+            else sys.getsizeof(d)
+            for d in own
+        )
+
+    def started(self, i: int) -> tuple[float | None, int | None]:
+        """(the time module i's latest behaviour starts, that behaviour's index), or (None,
+        None) if it has been given none."""
+        if i < len(self._start_b) and self._start_b[i] >= 0:
+            return self._start_t[i], self._start_b[i]
+        return None, None
 
     # -- questions -----------------------------------------------------------------------
     @property
@@ -91,17 +159,25 @@ class Observer:
     def dicts(self) -> Iterator[dict[str, Any]]:
         """The records as dicts {"t", "m", "ev", ...fields}, in the order they happened."""
         names = cast(list[str], self.names)  # bound to its world by then
-        for t, i, what, detail in self.records:
+        kinds = self._kinds
+        for t, i, w, detail in zip(self._t, self._i, self._what, self._detail, strict=True):
+            what = kinds[w]
             rec = {"t": round(t, 9), "m": names[i] if i >= 0 else "", "ev": what}
             rec.update(_fields(what, detail))
             yield rec
 
     def jsonl(self) -> str:
-        return "".join(json.dumps(r, sort_keys=True) + "\n" for r in self.dicts())
+        return "".join(self.lines())
+
+    def lines(self) -> Iterator[str]:
+        """jsonl's lines one by one, for writing a long trace without holding it whole."""
+        dumps = json.dumps
+        for r in self.dicts():
+            yield dumps(r, sort_keys=True) + "\n"
 
     def write(self, path: str | os.PathLike[str]) -> None:
         with open(path, "w", encoding="utf-8") as fh:
-            fh.write(self.jsonl())
+            fh.writelines(self.lines())
 
 
 def _fields(what: str, detail: Any) -> dict[str, Any]:
