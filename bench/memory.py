@@ -32,7 +32,7 @@ def parts(ctl):
         ("its on_probe (a bound method)", sys.getsizeof(ctl.on_probe)),
         ("prober", sys.getsizeof(pr)),
         (
-            "the prober's signatures (a tuple of 4 ints)",
+            "the prober's signatures (4 ints in a tuple shared by every module of its code)",
             sys.getsizeof(pr.sigs) + sum(sys.getsizeof(s) for s in pr.sigs),
         ),
     ]

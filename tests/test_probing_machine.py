@@ -352,3 +352,15 @@ def test_a_short_window_with_as_many_lost_as_expected_is_the_worst_loss():
     pr.lost = 1
     pr._reestimate(P.tick)  # one pulse expected, one lost
     assert pr.misses == P.max_misses
+
+
+def test_modules_of_one_code_share_its_signatures_and_probers_share_the_tick_timer():
+    # Shared, not copied (a million modules draw from 16,383 codes): the same values as
+    # each module's own tuple would hold.
+    a, b, c = Prober(P, 5), Prober(P, 5), Prober(P, 6)
+    assert a.sigs == (20, 21, 22, 23) and a.sigs is b.sigs
+    assert c.sigs == (24, 25, 26, 27)
+    _, acts_a = a.tick(0.0, 0)
+    _, acts_c = c.tick(0.0, 15)  # every connector busy: no pulse, the timer alone
+    assert acts_a[0] == (A.PROBE, 15, a.sigs) and acts_c == (acts_a[1],)
+    assert acts_a[1] == (A.TIMER, TICK_KEY, P.tick) and acts_a[1] is acts_c[0]

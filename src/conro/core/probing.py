@@ -127,7 +127,7 @@ class Prober:
         # Every pulse and frame on connector c carries the link signature code << 2 | c
         # (the code is drawn at power-up: not unique, never an address); heard[c] is the
         # signature last heard on c.
-        self.sigs = (code << 2, code << 2 | 1, code << 2 | 2, code << 2 | 3)
+        self.sigs = _signatures(code)
         self.heard = array("H", (NO_SIG, NO_SIG, NO_SIG, NO_SIG))
         self.swapped = 0  # active connectors whose neighbour changed without a gap
         # Ticks done, counted up to settle_ticks; settle_ticks + 1 once the controller has
@@ -226,7 +226,7 @@ class Prober:
                     mask &= ~(1 << c)
         if mask != self._cache_mask:
             self._cache_mask = mask
-            timer = (TIMER, TICK_KEY, self.p.tick)
+            timer = _tick_timer(self.p.tick)
             self._cache = ((PROBE, mask, self.sigs), timer) if mask else (timer,)
         return seen, self._cache
 
@@ -337,6 +337,28 @@ class Prober:
         if m != self.misses:
             self.misses = m
             self.limit = p.silence_limit(m)
+
+
+# Tuples that many modules would each hold a copy of, made once: a module's four link
+# signatures by its code (a million modules draw from 16,383 codes), the tick's timer
+# action by the tick's length.  They are never changed, so sharing them changes nothing
+# but the memory (about 250 bytes a module of a big robot).
+_SIGNATURES = {}  # type: dict[int, tuple[int, int, int, int]]
+_TICK_TIMERS = {}  # type: dict[float, tuple[int, int, float]]
+
+
+def _signatures(code):
+    sigs = _SIGNATURES.get(code)
+    if sigs is None:
+        sigs = _SIGNATURES[code] = (code << 2, code << 2 | 1, code << 2 | 2, code << 2 | 3)
+    return sigs
+
+
+def _tick_timer(tick):
+    timer = _TICK_TIMERS.get(tick)
+    if timer is None:
+        timer = _TICK_TIMERS[tick] = (TIMER, TICK_KEY, tick)
+    return timer
 
 
 _EVENTS = len(EVENT_NAMES)
