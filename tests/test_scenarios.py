@@ -364,10 +364,11 @@ def test_the_summary_tells_the_motion_the_guided_dock_and_why_a_plan_failed(caps
             }
         ],
     }  # fmt: skip
-    from conro.present.words import plans
+    from conro.present.words import PLAN_RECORDS, plans
 
     result = run_scenario(far)
     (line,) = plans(result.world.obs.dicts())
+    assert plans(result.world.obs.dicts(only=PLAN_RECORDS)) == [line]  # what the CLI reads
     assert "moves: m1 over 1 s" in line
     assert "FAILED at step 2" in line and "nothing sensed of a partner" in line
     assert "given up at" in line

@@ -21,7 +21,7 @@ from conro.model._bulk import gc_paused
 from conro.physics import VIDEO_FORMATS
 from conro.physics.errors import PhysicsError, RenderError
 from conro.present.names import module_list
-from conro.present.words import expectation, plans
+from conro.present.words import PLAN_RECORDS, expectation, plans
 from conro.scenario import Result, ScenarioError, load_scenario, run_scenario
 
 if TYPE_CHECKING:
@@ -87,7 +87,7 @@ def summary(result: Result, console: Console) -> None:
     msgs = data["messages"]
     kinds = ", ".join(f"{k} {v}" for k, v in msgs["by_kind"].items())
     console.print(f"messages: {msgs['total']} ({kinds})")
-    for line in plans(result.world.obs.dicts()):
+    for line in plans(result.world.obs.dicts(only=PLAN_RECORDS)):
         mark = "red" if "FAILED" in line else "default"
         console.print(f"[{mark}]plan: {escape(line)}[/{mark}]")
     for c in result.checks:

@@ -22,6 +22,14 @@ def module_list(names: Iterable[str], most: int = 8) -> str:
         return " ".join(natural(names))
     # The ends only: a sort would keep a key list per name alive at once, and a hundred
     # thousand of them start a full collection of everything the run made (1.8 s).
-    first = min(names, key=natural_key)
-    last = max(reversed(names), key=natural_key)  # of equal keys, the last (as sorted)
+    # One pass, each key made once; of equal keys, the first is first and the last last
+    # (as sorted).
+    keys = iter(map(natural_key, names))
+    low = high = next(keys)
+    first = last = names[0]
+    for name, key in zip(names[1:], keys, strict=True):
+        if key < low:
+            low, first = key, name
+        elif key >= high:
+            high, last = key, name
     return f"{first} … {last} ({len(names)})"

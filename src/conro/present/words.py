@@ -144,9 +144,24 @@ class _Told:
         return "; ".join([self.head, *self.steps, self.end or "not finished"])
 
 
+# The kinds of record plans() reads: a caller may hand it only these (Observer.dicts).
+PLAN_RECORDS = (
+    "plan",
+    "motion",
+    "guiding",
+    "sensed",
+    "dock",
+    "undock",
+    "plan_done",
+    "plan_failed",
+    "plan_superseded",
+)
+
+
 def plans(trace: Iterable[dict[str, Any]]) -> list[str]:
     """One line per plan in a trace (dicts as in --trace): given, each step (motions, the
-    guided docks with their readings and latches, undocks), how it ended and why."""
+    guided docks with their readings and latches, undocks), how it ended and why.  The
+    records of kinds not in PLAN_RECORDS are skipped: a caller may leave them out."""
     out: list[_Told] = []
     for r in trace:
         ev = r["ev"]

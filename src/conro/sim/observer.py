@@ -156,12 +156,16 @@ class Observer:
         return [(t, names[i], d[0], d[1]) for t, i, w, d in self.records if w == "topology"]
 
     # -- output --------------------------------------------------------------------------
-    def dicts(self) -> Iterator[dict[str, Any]]:
-        """The records as dicts {"t", "m", "ev", ...fields}, in the order they happened."""
+    def dicts(self, only: Iterable[str] | None = None) -> Iterator[dict[str, Any]]:
+        """The records as dicts {"t", "m", "ev", ...fields}, in the order they happened;
+        only: just those of these kinds (the others are skipped before a dict is made)."""
         names = cast(list[str], self.names)  # bound to its world by then
         kinds = self._kinds
+        wanted = None if only is None else frozenset(only)
         for t, i, w, detail in zip(self._t, self._i, self._what, self._detail, strict=True):
             what = kinds[w]
+            if wanted is not None and what not in wanted:
+                continue
             rec = {"t": round(t, 9), "m": names[i] if i >= 0 else "", "ev": what}
             rec.update(_fields(what, detail))
             yield rec
