@@ -11,7 +11,11 @@ MASK32 = 0xFFFFFFFF
 
 def _mix32(x):
     # One round of a 32-bit integer hash (lowbias32) so that nearby seeds diverge at once.
-    x &= MASK32
+    return _mix(x & MASK32)
+
+
+def _mix(x):
+    # _mix32 of x, already 32 bits (C integers in the compiled build: rng.pxd)
     x ^= x >> 16
     x = (x * 0x7FEB352D) & MASK32
     x ^= x >> 15
