@@ -29,7 +29,6 @@ def parts(ctl):
     rows = [
         ("controller", sys.getsizeof(ctl)),
         ("its generator", sys.getsizeof(ctl.rng)),
-        ("its on_probe (a bound method)", sys.getsizeof(ctl.on_probe)),
         ("prober", sys.getsizeof(pr)),
         (
             "the prober's signatures (4 ints in a tuple shared by every module of its code)",

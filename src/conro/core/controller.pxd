@@ -26,10 +26,10 @@ cdef class Controller:
     cdef public object pending
     cdef public object posed
     cdef public object _out
-    cdef public object on_probe
 
     cpdef start(self, now)
     cpdef on_tick(self, now)
+    cpdef on_probe(self, double now, long c, sig)
     cpdef on_timer(self, now, key)
     cpdef bint timer_armed(self, key) except -1
     cpdef on_line(self, now, c, level)

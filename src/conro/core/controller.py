@@ -88,7 +88,6 @@ class Controller:
         "pending",
         "posed",
         "_out",
-        "on_probe",
     )
 
     def __init__(self, seed, params, rules=None):
@@ -97,9 +96,6 @@ class Controller:
         self.rng = Rng(seed)
         self.link = None  # the handshake machines, made on the first communication
         self.prober = Prober(params, 1 + self.rng.next32() % 16383)
-        # on_probe(now, c, sig): a probing pulse arrived on c.  It only records evidence,
-        # so it is the prober's own method: the host's most frequent call takes one hop.
-        self.on_probe = self.prober.pulse
         # Internal state of the paper's module: joints and message counts.
         self.pitch = STEP_STRAIGHT
         self.yaw = STEP_STRAIGHT
@@ -146,6 +142,11 @@ class Controller:
         if seen == pr.topo and not pr.alert:
             return acts
         return self._tick_changed(now, seen, acts)
+
+    def on_probe(self, now, c, sig):
+        """A probing pulse with the sender's link signature arrived on c: evidence, which
+        the prober records (what it learns waits for the next tick)."""
+        return self.prober.pulse(now, c, sig)
 
     def on_timer(self, now, key):
         """A timer fired: the tick, a link connector's, the behaviour's, the root's SYNC or

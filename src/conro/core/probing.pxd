@@ -2,12 +2,12 @@
 # file is the source and runs as it is on CPython and MicroPython; these only give the
 # compiled module C types.  Connector masks and small counters are C longs; the silence
 # limit and margins are C doubles (the same IEEE doubles as Python's floats); counts that
-# could grow without bound (lost) and the times handed in stay Python objects (but tick's
-# `now`, a C double that is only compared).  pulse stays a def: the controller hands it to
-# the host as a bound method.  The evidence times and the signatures heard are C arrays in
-# the object (no array objects of their own: four allocations fewer per module, and C
-# reads); they are not attributes from Python (a list copy would take writes silently):
-# evidence() and signatures() read them.
+# could grow without bound (lost) and the times handed in stay Python objects (but the
+# `now` of tick and of pulse, C doubles that are only compared and stored as doubles).
+# The evidence times and the signatures heard are C arrays in the object (no array
+# objects of their own: four allocations fewer per module, and C reads); they are not
+# attributes from Python (a list copy would take writes silently): evidence() and
+# signatures() read them.
 
 cimport cython
 from conro.core.params cimport LinkParams
@@ -35,6 +35,8 @@ cdef class Prober:
     cdef public long _cache_mask
     cdef public object _cache
 
+    @cython.locals(gap=cython.double)
+    cpdef pulse(self, double now, long c, sig)
     cpdef hear(self, long c, sig)
     cpdef answered(self, now, long c, out)
     @cython.locals(ev=cython.p_double)

@@ -616,6 +616,7 @@ def _loop(world: World, until: float) -> int:
                     break
             else:
                 mask = 0
+                tt = t  # (a C double in the compiled build: the pulses' times are made in C)
                 for op, x, y in acts:
                     if op == _TIMER:
                         step = y / rate[i]
@@ -640,7 +641,7 @@ def _loop(world: World, until: float) -> int:
                             j = q >> 2
                             npulse += 1
                             cj = ctl[j]
-                            more = cj.on_probe(t * rate[j], q & 3, y[c])
+                            more = cj.on_probe(tt * rate[j], q & 3, y[c])
                             if more:
                                 world._do(j, t, more)
                 if fold:
