@@ -82,7 +82,8 @@ cdef class World:
                pulsed=bytearray, fold=bint, n=cython.long,
                npulse=cython.long, kind=cython.long, i=cython.long, c=cython.long,
                q=cython.long, j=cython.long, base=cython.long, mask=cython.long,
-               tt=cython.double, rate="double[:]", peer="long long[:]")
+               op=cython.long, tt=cython.double, act=tuple, sigs=tuple, rate="double[:]",
+               peer="long long[:]")
 cpdef long _loop(World world, until) except? -1
 
 @cython.locals(pr=Prober, alive=bytearray, folded=bytearray, pulsed=bytearray,

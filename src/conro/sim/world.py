@@ -628,10 +628,11 @@ def _loop(world: World, until: float) -> int:
                             eng.at(t + step, EV_TIMER, i, x)
                         continue
                     mask = x
+                    sigs = y  # (a tuple: typed in the compiled build)
                     base = i * 4
                     loss = world.loss
                     for c in (0, 1, 2, 3):
-                        if x >> c & 1:
+                        if mask >> c & 1:
                             q = peer[base + c]
                             if q < 0 or not alive[q >> 2]:
                                 continue
@@ -641,7 +642,7 @@ def _loop(world: World, until: float) -> int:
                             j = q >> 2
                             npulse += 1
                             cj = ctl[j]
-                            more = cj.on_probe(tt * rate[j], q & 3, y[c])
+                            more = cj.on_probe(tt * rate[j], q & 3, sigs[c])
                             if more:
                                 world._do(j, t, more)
                 if fold:
