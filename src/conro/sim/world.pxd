@@ -44,7 +44,7 @@ cdef class World:
     cdef public object before_change
     cdef public long long frames_lost
     cdef public long long pulses_lost
-    cdef public object _edges
+    cdef public list _edges
     cdef public bint _draining
     cdef public long long _events
     cdef public long long _pulses
@@ -70,7 +70,8 @@ cdef class World:
 
     @cython.locals(eng=Engine, op=cython.long, port=cython.long, q=cython.long)
     cpdef _do(self, long i, t, acts)
-    @cython.locals(q=cython.long, j=cython.long, cj=Controller)
+    @cython.locals(q=cython.long, j=cython.long, k=cython.Py_ssize_t, cj=Controller,
+                   edges=list)
     cpdef _drain(self, t)
     @cython.locals(q=cython.long, kind=cython.long)
     cpdef _send(self, long i, t, long c, frame)

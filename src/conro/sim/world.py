@@ -25,7 +25,6 @@ own clock) is the world's `body` (sim/body.py): forward kinematics in the simula
 import gc
 import random
 from array import array
-from collections import deque
 from collections.abc import Callable, Collection, Iterable, Sequence
 from typing import Any
 
@@ -138,8 +137,10 @@ class World:
         self.before_change: Callable[[World, float], None] | None = None
         self.frames_lost = 0
         self.pulses_lost = 0
-        # handshake edges of this instant, not yet delivered: (port, level)
-        self._edges: deque[tuple[int, int]] = deque()
+        # handshake edges of this instant, not yet delivered: (port, level), first in first
+        # out (_drain): a list read from the front and emptied when all are delivered (a
+        # typed list is C calls in the compiled build; a deque's methods go by name)
+        self._edges: list[tuple[int, int]] = []
         self._draining = False
         self._events = 0  # heap events processed (and folded ticks: `events`)
         self._pulses = 0  # probing pulses delivered (synchronously, not through the heap)
@@ -455,9 +456,11 @@ class World:
         """Deliver the handshake edges raised at time t, in the order they were raised."""
         edges = self._edges
         self._draining = True
+        k = 0
         try:
-            while edges:
-                q, level = edges.popleft()
+            while k < len(edges):
+                q, level = edges[k]
+                k += 1
                 j = q >> 2
                 if self.alive[j]:
                     _prepare(self, j, t)
@@ -466,6 +469,7 @@ class World:
                     if more:
                         self._do(j, t, more)
         finally:
+            del edges[:k]  # (all of them, unless an exception cut the delivery short)
             self._draining = False
 
     def _pulse(self, i: int, t: float, mask: int, sigs: Sequence[int]) -> None:
