@@ -10,10 +10,17 @@ of a whole `conro run` is bench/scale.py's.
 
     python bench/memory.py                  # 20,000 modules (half a minute)
     python bench/memory.py --size 100000
+    python bench/memory.py --stages --size 100000   # resident size at each stage
+
+With `--stages`, the same scenario file is run by `conro run FILE --out RESULT` in a fresh
+process instead, and the process's resident size (VmRSS) and its peak so far (VmHWM,
+/proc/self/status) are printed at each stage: the imports done, the scenario loaded, the
+world built, the run over, the outputs (summary, result file) written.
 """
 
 import argparse
 import gc
+import subprocess
 import sys
 import tempfile
 import tracemalloc
@@ -31,7 +38,7 @@ def parts(ctl):
         ("its generator", sys.getsizeof(ctl.rng)),
         ("prober", sys.getsizeof(pr)),
         (
-            "the prober's signatures (4 ints in a tuple shared by every module of its code)",
+            "its 4 signatures (a tuple shared by its code)",
             sys.getsizeof(pr.sigs) + sum(sys.getsizeof(s) for s in pr.sigs),
         ),
     ]
@@ -50,10 +57,55 @@ def observed(obs):
     return obs.nbytes()
 
 
+# The child of --stages: `conro run` with the CLI's own steps wrapped to report.
+STAGES = """
+import sys
+def rss(stage):
+    got = dict(line.split(":", 1) for line in open("/proc/self/status"))
+    now, peak = (int(got[k].split()[0]) / 1024 for k in ("VmRSS", "VmHWM"))
+    print(f"  {stage:24s} {now:7.0f} MiB  (peak {peak:5.0f})", file=sys.stderr)
+import conro.cli.run as cli
+from conro.cli.main import main
+rss("imports")
+load, run = cli.load_scenario, cli.run_scenario
+def loaded(path):
+    got = load(path)
+    rss("scenario loaded")
+    return got
+def ran(source, **kw):
+    got = run(source, setup=lambda world: rss("world built"), **kw)
+    rss("run over")
+    return got
+cli.load_scenario, cli.run_scenario = loaded, ran
+code = main(["run", sys.argv[1], "--out", sys.argv[2]])
+rss("outputs written")
+sys.exit(code)
+"""
+
+
+def stages(n):
+    """Resident size of a `conro run` of the n-module tree at each of its stages."""
+    with tempfile.TemporaryDirectory() as folder:
+        path = write_scenario(folder, n, 2.0, 10.0, "yaml")
+        result = Path(folder) / "result.json"
+        done = subprocess.run(
+            [sys.executable, "-c", STAGES, str(path), str(result)],
+            capture_output=True,
+            text=True,
+            check=True,
+        )
+    print(f"{n:,} modules, task at 2, conro run: resident size at each stage")
+    print(done.stderr, end="")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--size", type=int, default=20000)
+    ap.add_argument("--stages", action="store_true", help="resident size at each stage")
     args = ap.parse_args()
+    if args.stages:
+        stages(args.size)
+        return
     import conro
     from conro.scenario import load_scenario, run_scenario
 
