@@ -28,6 +28,7 @@ def mask_letters(mask: int) -> str:
 _CONNECTOR_NOTES = ("absent", "suspect", "bad_frame", "frame_lost")
 # a topology note's (old mask, new mask), one tuple for each of the 256 pairs
 _MASK_PAIRS = tuple((old, new) for old in range(16) for new in range(16))
+_BATCH = 1024  # records that wait in lists before they move to the arrays
 
 
 class Observer:
@@ -42,11 +43,16 @@ class Observer:
         self.keep = None if notes is None else frozenset(notes)
         # The records (t, module number or -1 for the world, what, detail), kept by column
         # (`records` makes the tuples on demand): a tuple and a float object a record would
-        # be about 100 bytes, and a big robot keeps two or three records a module.
+        # be about 100 bytes, and a big robot keeps two or three records a module.  The
+        # newest records wait in lists (an append to a list is a C call where an array's
+        # is a method looked up by name) and move to the arrays a batch at a time.
         self._t = array("d")
         self._i = array("l")
         self._what = array("B")  # index into _kinds
         self._detail: list[Any] = []
+        self._new_t: list[float] = []
+        self._new_i: list[int] = []
+        self._new_what: list[int] = []
         self._kinds: list[str] = []
         self._code: dict[str, int] = {}
         self.last: dict[str, float] = {}
@@ -72,9 +78,21 @@ class Observer:
         elif what == "topology":
             detail = _MASK_PAIRS[detail[0] << 4 | detail[1]]  # shared: one fewer tuple kept
         self.last[what] = t
-        self.counts[what] = self.counts.get(what, 0) + 1
-        if self.keep is None or what in self.keep:
-            self._keep(t, i, what, detail)
+        counts = self.counts
+        counts[what] = counts.get(what, 0) + 1
+        keep = self.keep
+        if keep is None or what in keep:
+            code = self._code.get(what)
+            if code is None:
+                self._keep(t, i, what, detail)  # (a kind kept for the first time)
+                return
+            # _keep, written out: the most frequent call of all on the observer
+            self._new_t.append(t)
+            self._new_i.append(i)
+            self._new_what.append(code)
+            self._detail.append(detail)
+            if len(self._new_t) == _BATCH:
+                self._settle()
 
     def world(self, t: float, what: str, arg: Any) -> None:
         self._keep(t, -1, what, arg)
@@ -100,14 +118,26 @@ class Observer:
         if code is None:
             code = self._code[what] = len(self._kinds)
             self._kinds.append(what)
-        self._t.append(t)
-        self._i.append(i)
-        self._what.append(code)
+        self._new_t.append(t)
+        self._new_i.append(i)
+        self._new_what.append(code)
         self._detail.append(detail)
+        if len(self._new_t) == _BATCH:
+            self._settle()
+
+    def _settle(self) -> None:
+        """Move the newest records into the arrays (every reader of the records calls it)."""
+        self._t.extend(self._new_t)
+        self._i.extend(self._new_i)
+        self._what.extend(self._new_what)
+        self._new_t.clear()
+        self._new_i.clear()
+        self._new_what.clear()
 
     def _started(self, i: int, t: float, index: int) -> None:
-        grow = i + 1 - len(self._start_b)
-        if grow > 0:
+        have = len(self._start_b)
+        if i >= have:  # grown by half again at least, not a module at a time
+            grow = max(i + 1 - have, have >> 1, 64)
             self._start_t.extend(array("d", (0.0,)) * grow)
             self._start_b.extend(array("l", (-1,)) * grow)
         self._start_t[i] = t
@@ -118,6 +148,7 @@ class Observer:
     def records(self) -> list[tuple[float, int, str, Any]]:
         """The kept records (t, module number or -1 for the world, what, detail) in the
         order they happened: a new list each time, made from the columns."""
+        self._settle()
         kinds = self._kinds
         return [
             (t, i, kinds[w], d)
@@ -131,6 +162,7 @@ class Observer:
     def nbytes(self) -> int:
         """Bytes the records and start times hold: their columns, and each record's detail
         that is its own (not a shared small int, None or a shared mask pair)."""
+        self._settle()
         cols = (self._t, self._i, self._what, self._detail, self._start_t, self._start_b)
         shared = {id(x) for x in _MASK_PAIRS}
         own = (d for d in self._detail if d is not None and id(d) not in shared)
@@ -160,6 +192,7 @@ class Observer:
         """The records as dicts {"t", "m", "ev", ...fields}, in the order they happened;
         only: just those of these kinds (the others are skipped before a dict is made)."""
         names = cast(list[str], self.names)  # bound to its world by then
+        self._settle()
         kinds = self._kinds
         wanted = None if only is None else frozenset(only)
         for t, i, w, detail in zip(self._t, self._i, self._what, self._detail, strict=True):

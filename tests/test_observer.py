@@ -1,0 +1,43 @@
+"""The observer keeps its records by column (sim/observer.py): what comes out is what went in."""
+
+from hypothesis import given
+from hypothesis import strategies as st
+
+from conro.sim.observer import Observer
+
+KINDS = ("topology", "behaviour", "agreed", "boot", "dock")
+NOTE = st.tuples(
+    st.floats(0, 1e6, allow_nan=False),
+    st.integers(0, 5000),
+    st.sampled_from(KINDS),
+    st.tuples(st.integers(0, 15), st.integers(0, 15)),
+)
+
+
+def _detail(what, pair):
+    return (pair[0], 0.25 * pair[1], 0.0) if what == "behaviour" else pair
+
+
+@given(st.lists(NOTE, max_size=3000), st.sets(st.sampled_from(KINDS)))
+def test_the_kept_records_come_out_as_noted_in_order(notes, kept):
+    obs = Observer(notes=kept)
+    want, starts = [], {}
+    for t, i, what, pair in notes:
+        detail = _detail(what, pair)
+        obs.note(t, i, what, detail)
+        if what in kept:
+            want.append((t, i, what, detail))
+        if what == "behaviour":
+            starts[i] = (t + detail[2], detail[0])
+    assert obs.records == want and len(obs) == len(want)  # (batches of 1024 moved to arrays)
+    for i in range(5002):
+        assert obs.started(i) == starts.get(i, (None, None))
+    assert obs.counts == {k: sum(n[2] == k for n in notes) for k in {n[2] for n in notes}}
+
+
+def test_topology_notes_share_one_tuple_per_pair_of_masks():
+    obs = Observer()
+    obs.note(0.0, 0, "topology", (0, 9))
+    obs.note(0.1, 1, "topology", (0, 9))
+    (_, _, _, a), (_, _, _, b) = obs.records
+    assert a == (0, 9) and a is b
