@@ -29,7 +29,7 @@ def test_the_kept_records_come_out_as_noted_in_order(notes, kept):
             want.append((t, i, what, detail))
         if what == "behaviour":
             starts[i] = (t + detail[2], detail[0])
-    assert obs.records == want and len(obs) == len(want)  # (batches of 1024 moved to arrays)
+    assert obs.records == want and obs.kept() == len(want)  # (batches of 1024 moved to arrays)
     for i in range(5002):
         assert obs.started(i) == starts.get(i, (None, None))
     assert obs.counts == {k: sum(n[2] == k for n in notes) for k in {n[2] for n in notes}}

@@ -24,7 +24,7 @@ def module_list(names: Iterable[str], most: int = 8) -> str:
     # thousand of them start a full collection of everything the run made (1.8 s).
     # One pass, each key made once; of equal keys, the first is first and the last last
     # (as sorted).
-    keys = iter(map(natural_key, names))
+    keys = map(natural_key, names)
     low = high = next(keys)
     first = last = names[0]
     for name, key in zip(names[1:], keys, strict=True):

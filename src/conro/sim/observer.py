@@ -155,8 +155,8 @@ class Observer:
             for t, i, w, d in zip(self._t, self._i, self._what, self._detail, strict=True)
         ]
 
-    def __len__(self) -> int:
-        """The number of records kept."""
+    def kept(self) -> int:
+        """The number of records kept (not __len__: an empty observer would be false)."""
         return len(self._detail)
 
     def nbytes(self) -> int:
