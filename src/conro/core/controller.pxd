@@ -5,13 +5,14 @@
 # give the layers around them stand-ins); numbers stay Python objects.
 
 from conro.core.params cimport LinkParams
+from conro.core.rng cimport Rng
 from conro.core.link cimport Link
 from conro.core.negotiation cimport Negotiation
 from conro.core.probing cimport Prober
 
 cdef class Controller:
     cdef public LinkParams p
-    cdef public object rng
+    cdef public Rng rng
     cdef public Link link
     cdef public Prober prober
     cdef public object pitch

@@ -109,7 +109,10 @@ class Controller:
         # A plan's motion put the joints where they are: under reconfigure they stay there
         # (the safe pose would undo the plan's work at every re-negotiation of the plan).
         self.posed = False
-        self._out = None  # the actions of the event being handled (for the callbacks)
+        # The actions of the event being handled, for the callbacks; let go of when the
+        # event returns them (a module's last list of actions would stay alive till its
+        # next event: some 200 bytes a module).
+        self._out = None
 
     # -- what the module knows of itself -------------------------------------------------
     @property
@@ -168,6 +171,7 @@ class Controller:
             self.plan.on_timer(now, token, out)
         elif slot == SLOT_MOTION and self.plan is not None:
             self.plan.on_ramp_timer(now, token, out)
+        self._out = None
         return out
 
     def timer_armed(self, key):
@@ -184,12 +188,14 @@ class Controller:
         """The neighbour's handshake line on c changed (link.py)."""
         out = self._out = []
         self._link().on_line(now, c, level, out)
+        self._out = None
         return out
 
     def on_frame(self, now, c, data):
         """A frame arrived on c (link.py decodes it, drops copies, acknowledges)."""
         out = self._out = []
         self._link().on_frame(now, c, data, out)
+        self._out = None
         return out
 
     def on_task(self, now, task):
@@ -205,8 +211,10 @@ class Controller:
                 waiting, task = task, waiting
             if task is not None:
                 out.append((NOTE, "outranked", task[:2]))
+            self._out = None
             return out
         self._take_task(now, task, out)
+        self._out = None
         return out
 
     def on_dock(self, now, c, ok):
@@ -214,6 +222,7 @@ class Controller:
         out = self._out = []
         if self.plan is not None:
             self.plan.docked(now, c, ok, out)
+        self._out = None
         return out
 
     def on_sense(self, now, c, reading):
@@ -222,12 +231,14 @@ class Controller:
         out = self._out = []
         if self.plan is not None:
             self.plan.sensed(now, c, reading, out)
+        self._out = None
         return out
 
     def send(self, now, c, payload):
         """Application bytes to the neighbour on c (an APP frame: hosts, tests)."""
         out = self._out = []
         self._link().send(now, c, K_APP, payload, out)
+        self._out = None
         return out
 
     # -- tasks and plans -------------------------------------------------------------------
@@ -311,6 +322,7 @@ class Controller:
             changed = False  # what it took up spans the links as they are now
         if changed and self.neg is not None:
             self.neg.topology_changed(now, out)
+        self._out = None
         return out
 
     # -- callbacks of the link layer -------------------------------------------------------

@@ -8,6 +8,7 @@
 
 cimport cython
 from conro.core.params cimport LinkParams
+from conro.core.rng cimport Rng
 
 # The table's width (events per state), read at every dispatch: a C constant.
 cdef long _EVENTS
@@ -15,7 +16,7 @@ cdef long _EVENTS
 cdef class Link:
     cdef public object up
     cdef public LinkParams p
-    cdef public object rng
+    cdef public Rng rng
     cdef public object sigs
     cdef public bytearray b
     cdef unsigned short h[8]

@@ -46,6 +46,24 @@ ECHO_SIZE = struct.calcsize(_ECHO)
 START_SIZE = struct.calcsize(_START)
 SYNC_SIZE = struct.calcsize(_SYNC)
 
+# The values a decode made last: a tree's key, a role, a module count.  The modules of one
+# tree hold one key, most of them one role, all of them one count; handing out the object
+# decoded before when the new one equals it makes them one object in a host that runs many
+# modules (a simulator: 200 bytes a module) and changes nothing else (they are immutable).
+_LAST = [None, None, None]
+_KEY = 0
+_ROLE = 1
+_TOTAL = 2
+
+
+def _shared(slot, value):
+    """`value`, or the equal value decoded last into `slot`."""
+    last = _LAST[slot]
+    if value == last:
+        return last
+    _LAST[slot] = value
+    return value
+
 
 def encode_explore(task, key, info):
     return struct.pack(_EXPLORE, task, key[0] + _OFF, key[1], key[2], key[3], info)
@@ -56,7 +74,7 @@ def decode_explore(b):
     if len(b) != EXPLORE_SIZE:
         return None
     task, prio, gen, epoch, ticket, info = struct.unpack(_EXPLORE, b)
-    return task, (prio - _OFF, gen, epoch, ticket), info
+    return task, _shared(_KEY, (prio - _OFF, gen, epoch, ticket)), info
 
 
 def encode_echo(key, info, counts, flags, role):
@@ -91,7 +109,8 @@ def decode_echo(b):
     if len(b) != ECHO_SIZE:
         return None
     v = struct.unpack(_ECHO, b)
-    return (v[0] - _OFF, v[1], v[2], v[3]), v[4], v[5:11], v[11], (v[12], v[13], v[14], 0)
+    key = _shared(_KEY, (v[0] - _OFF, v[1], v[2], v[3]))
+    return key, v[4], v[5:11], v[11], _shared(_ROLE, (v[12], v[13], v[14], 0))
 
 
 def encode_start(task, key, info, total, depth, gait, role, axial, lead):
@@ -125,12 +144,12 @@ def decode_start(b):
     v = struct.unpack(_START, b)
     return (
         v[0],
-        (v[1] - _OFF, v[2], v[3], v[4]),
+        _shared(_KEY, (v[1] - _OFF, v[2], v[3], v[4])),
         v[5],
-        v[6],
+        _shared(_TOTAL, v[6]),
         v[7],
         v[8],
-        (v[9], v[10], v[11], v[12]),
+        _shared(_ROLE, (v[9], v[10], v[11], v[12])),
         v[13],
         v[14],
         v[15],
@@ -146,7 +165,7 @@ def decode_sync(b):
     if len(b) != SYNC_SIZE:
         return None
     prio, gen, epoch, ticket, age = struct.unpack(_SYNC, b)
-    return (prio - _OFF, gen, epoch, ticket), age
+    return _shared(_KEY, (prio - _OFF, gen, epoch, ticket)), age
 
 
 def stamp(payload, age):

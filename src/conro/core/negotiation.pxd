@@ -3,7 +3,8 @@
 # negotiation an extension type, whose attributes are C fields (each a slot descriptor's
 # lookup on a Python class) and whose methods call one another directly.  Everything
 # stays a Python object: `ctl` (tests drive it with a stand-in for the controller), the
-# keys, the counts and the times.
+# keys, the counts and the times, but for the lead and the time reference: C doubles (a
+# float object of its own each, per module, otherwise; they are only ever floats).
 
 cdef class Negotiation:
     cdef public object ctl
@@ -27,8 +28,8 @@ cdef class Negotiation:
     cdef public object gait
     cdef public object role
     cdef public object axial
-    cdef public object lead
-    cdef public object ref
+    cdef public double lead
+    cdef public double ref
     cdef public object sync_token
     cdef public object heard
 

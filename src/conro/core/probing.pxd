@@ -47,6 +47,7 @@ cdef class Prober:
                    limit=cython.double, fresh=cython.double, ev=cython.p_double)
     cpdef tick(self, double now, long busy)
     @cython.locals(before=cython.long, swapped=cython.long, c=cython.long)
+    cpdef rest(self)
     cpdef check(self, now, long seen, out)
     @cython.locals(bit=cython.long, state=cython.long)
     cpdef _step(self, now, long c, long event, out)

@@ -230,6 +230,13 @@ class Prober:
             self._cache = ((PROBE, mask, self.sigs), timer) if mask else (timer,)
         return seen, self._cache
 
+    def rest(self):
+        """The host does the ticks on our behalf for a while (the simulator folds a quiet
+        module's ticks): let go of the cached tick actions, made again at the next tick
+        of our own (two tuples a module of a big robot's memory, while they wait)."""
+        self._cache_mask = -1
+        self._cache = None
+
     def check(self, now, seen, out):
         """The rest of CheckTopology, connector by connector through the table: returns
         (connectors to PING, connectors that appeared, connectors whose neighbour changed,

@@ -25,26 +25,13 @@ Deterministic: every random draw comes from the `random.Random` the host passes 
 import math
 import random
 from collections.abc import Iterable
-from dataclasses import dataclass
 from typing import NamedTuple
 
 import numpy as np
 
 from ..core.ports import B
 from .frames import ConnectorPose, Vec
-
-
-@dataclass(frozen=True)
-class Infrared:
-    range: float = 0.25  # metres at which the signal is gone
-    depth: float = 0.02  # metres the emitter and the receiver sit behind their faces
-    sharpness: float = 2.0  # cone exponent k, at receiver and emitter
-    noise: float = 0.05  # relative (gaussian) noise on the strength
-    floor: int = 4  # readings below this are nothing
-    bearing_step: float = 10.0  # degrees per bearing step
-    bearing_steps: int = 3  # at most this many steps either way
-    bearing_noise: float = 2.0  # degrees (gaussian)
-    loss: float = 0.05  # probability that a reading is lost
+from .receiver import Infrared
 
 
 class Reading(NamedTuple):

@@ -6,6 +6,7 @@ Storing it that way makes each physical link have exactly one representation, an
 canonical text is written male end first: "m1.f-m2.b".
 """
 
+import re
 import sys
 from typing import NamedTuple
 
@@ -105,8 +106,20 @@ def _split_end(text: str, end: str) -> tuple[str, str]:
     return module, connector
 
 
+# The canonical text 'A.c-B.b' (male end first: how links are written and stored), names
+# by names.py's rule: one match instead of the checks below, for the million links of a
+# big robot's file (3.5 to 1.1 µs a link).  Anything else takes the checks' path.
+_CANONICAL = re.compile(r"([^\s.\-]+)\.([lrf])-([^\s.\-]+)\.b")
+
+
 def parse_link(text: object) -> Link:
     """Canonical Link from 'A.c-B.c' in either order; ConfigurationError naming the text."""
+    if type(text) is str:
+        m = _CANONICAL.fullmatch(text)
+        if m is not None:
+            male, c, female = m.groups()
+            if male != female:
+                return Link._trusted(sys.intern(male), c, sys.intern(female))
     if isinstance(text, Link):
         return text
     if not isinstance(text, str):

@@ -7,6 +7,19 @@ judges docking approaches, `check` replays a hand-written plan, `emit` writes YA
 Layer: above conro.kinematics and conro.physics.model, below conro.scenario.
 """
 
-from .search import PlanError, plan
+from typing import TYPE_CHECKING, Any
 
 __all__ = ["PlanError", "plan"]
+
+if TYPE_CHECKING:
+    from .search import PlanError, plan
+
+
+def __getattr__(name: str) -> Any:
+    """`plan` and `PlanError`, from the planner when first asked for: a scenario's plan
+    steps (steps.py) load without the planner's geometry (numpy)."""
+    if name in __all__:
+        from . import search
+
+        return getattr(search, name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

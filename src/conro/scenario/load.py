@@ -21,7 +21,7 @@ from ..core.plan import DO_DOCK, DO_MOVE, DO_UNDOCK
 from ..core.ports import index
 from ..core.rules import RuleTable
 from ..core.tasks import make_task, task_code
-from ..kinematics.infrared import Infrared
+from ..kinematics.receiver import Infrared
 from ..model import Configuration, ConfigurationError, configuration, parse_link
 from ..model._bulk import gc_paused
 from ..model.shapes import seeded

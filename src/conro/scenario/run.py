@@ -5,13 +5,9 @@ import os
 from collections.abc import Callable, Collection, Iterable, Iterator
 from typing import TYPE_CHECKING, Any, cast
 
-import numpy as np
-import numpy.typing as npt
-
 from ..core.registry import kind_name
 from ..core.rules import RuleTable
 from ..model._bulk import gc_paused
-from ..plan.search import loop_closer
 from ..sim.build import link_ports
 from ..sim.kinematic import KinematicBody
 from ..sim.observer import Observer
@@ -21,6 +17,10 @@ from .load import Loaded, Source, load_scenario
 from .schema import Expect
 
 if TYPE_CHECKING:
+    import numpy as np
+    import numpy.typing as npt
+
+    from ..kinematics.frames import Dimensions, Transform
     from ..physics.model import ModuleModel
     from ..physics.video import Recorder
     from ..physics.world import PhysicsWorld
@@ -28,8 +28,18 @@ if TYPE_CHECKING:
 STEPS = 200  # progress reports per run
 
 
+def _close_loop(
+    mm: "Dimensions", links: list[tuple[int, int, int]], root: int, pose: "Transform"
+) -> dict[int, tuple[float, ...]] | None:
+    """The planner's loop closer (sim.kinematic.Closer), imported when a starting loop
+    asks for it: the planner's geometry (numpy) is left out of the runs that need none."""
+    from ..plan.search import loop_closer
+
+    return loop_closer(mm, links, root, pose)
+
+
 class Result:
-    stills: dict[float, npt.NDArray[np.uint8]]  # video frames kept (run_scenario's stills)
+    stills: "dict[float, npt.NDArray[np.uint8]]"  # video frames kept (run_scenario's stills)
 
     def __init__(
         self,
@@ -158,7 +168,7 @@ def _world(loaded: Loaded, trace: bool, physics: "ModuleModel | None") -> World:
 
         # the simulator's geometry: the module's dimensions, loops closed as the planner does
         mm = loaded.physics if loaded.physics is not None else ModuleModel()
-        body = KinematicBody(mm, ir=loaded.infrared, close=loop_closer)
+        body = KinematicBody(mm, ir=loaded.infrared, close=_close_loop)
         return World(robot.modules, links, loaded.params, body=body, **kw)
     from ..physics.world import PhysicsWorld
 

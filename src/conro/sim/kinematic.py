@@ -34,6 +34,8 @@ ModuleModel: the scenario runner passes it); without it, the default ModuleModel
 imported when first needed (sim does not depend on physics at import time).
 """
 
+from __future__ import annotations
+
 import math
 import random
 from array import array
@@ -43,14 +45,14 @@ from typing import TYPE_CHECKING, Any, cast
 from ..core.joints import DEG_PER_STEP, STEP_STRAIGHT
 from ..core.ports import B
 from ..core.rng import derive_seed
-from ..kinematics.capture import dock_partner
-from ..kinematics.collide import collisions
-from ..kinematics.fk import Poses, forward
-from ..kinematics.frames import ConnectorPose, Dimensions, Transform, flat_pose
-from ..kinematics.infrared import Infrared, sense
+from ..kinematics.receiver import Infrared
 from .pieces import Link, Piece, adjacency, links, reach, tree_path
 
+# The geometry (numpy) is imported where poses are first needed: a run that never docks,
+# senses or checks a collision does not load it (big robots: half of the imports' memory).
 if TYPE_CHECKING:
+    from ..kinematics.fk import Poses
+    from ..kinematics.frames import ConnectorPose, Dimensions, Transform
     from .body import How
     from .world import World
 
@@ -60,8 +62,8 @@ _RAD_PER_STEP = math.radians(DEG_PER_STEP)  # core.joints.step_to_deg, in radian
 IR_SALT = 0x1ED  # a body's own random numbers (infrared noise), from the scenario seed
 
 # close(mm, links, anchor, anchor pose) -> {module: (pitch, yaw) radians} or None
-Closer = Callable[[Dimensions, list[Link], int, Transform], dict[int, tuple[float, ...]] | None]
-Candidate = tuple[tuple[int, int], int, ConnectorPose]  # ((module, c), c, pose)
+Closer = Callable[["Dimensions", list[Link], int, "Transform"], dict[int, tuple[float, ...]] | None]
+Candidate = tuple[tuple[int, int], int, "ConnectorPose"]  # ((module, c), c, pose)
 
 
 def _default_model() -> Dimensions:
@@ -77,11 +79,13 @@ def _forward(
     roots: dict[int, Transform],
 ) -> Poses:
     """kinematics.fk.forward over module numbers (it takes any keys; its types say names)."""
+    from ..kinematics.fk import forward
+
     return forward(mm, cast(Any, links), cast(Any, angles), cast(Any, roots))
 
 
 def free_partners(
-    world: "World", i: int, c: int, connector: Callable[[int, int], ConnectorPose]
+    world: World, i: int, c: int, connector: Callable[[int, int], ConnectorPose]
 ) -> Iterator[Candidate]:
     """Free connectors of the other kind on present, alive modules other than i: what a
     DOCK or a SENSE on connector c of module i may find (every host asks the same)."""
@@ -120,7 +124,7 @@ class KinematicBody:
         return self._mm
 
     # -- building ------------------------------------------------------------------------
-    def bind(self, world: "World") -> None:
+    def bind(self, world: World) -> None:
         self.world = world
         self.rng = random.Random(derive_seed(world.seed, IR_SALT))
 
@@ -145,7 +149,7 @@ class KinematicBody:
         self.angles.extend((0.0, 0.0))
         self.piece.append(Piece(i, None))
 
-    def attach(self, male: int, female: int, how: "How") -> None:
+    def attach(self, male: int, female: int, how: How) -> None:
         p, q = self.piece[male >> 2], self.piece[female >> 2]
         if p is not q:
             # the bigger piece stays where it is and takes the other in (union by size);
@@ -219,6 +223,8 @@ class KinematicBody:
     # -- geometry ------------------------------------------------------------------------
     def _anchor_pose(self, p: Piece) -> Transform:
         if p.pose is None:
+            from ..kinematics.frames import flat_pose
+
             p.pose = flat_pose(self.mm, 0.0, float(p.anchor))
         return p.pose
 
@@ -244,11 +250,15 @@ class KinematicBody:
         return self._poses(self.piece[i]).connector(i, c)
 
     def dock_partner(self, i: int, c: int) -> tuple[int, int] | None:
+        from ..kinematics.capture import dock_partner
+
         return dock_partner(
             self.mm, c, self.connector(i, c), free_partners(self.world, i, c, self.connector)
         )
 
     def sense(self, i: int, c: int) -> tuple[int, int, int] | None:
+        from ..kinematics.infrared import sense
+
         emitters = ((cj, pose) for _, cj, pose in free_partners(self.world, i, c, self.connector))
         got = sense(self.ir, c, self.connector(i, c), emitters, self.rng)
         return None if got is None else (got.strength, got.horizontal, got.vertical)
@@ -305,6 +315,8 @@ class KinematicBody:
 
     def _hits(self, p: Piece) -> set[tuple[int, int]]:
         """Pairs of overlapping modules of piece p (poses of now)."""
+        from ..kinematics.collide import collisions
+
         mods: Any = sorted(p.members)  # module numbers for names, as in _forward
         pairs: Any = collisions(self.mm, self._poses(p), mods)
         return set(pairs)

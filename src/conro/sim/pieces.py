@@ -15,11 +15,15 @@ world's peer table's (`links`), so that geometry costs a few bytes per module.  
 order (forward kinematics lays pieces out breadth first in that order).
 """
 
-from collections.abc import Iterable, Iterator, Sequence
-from typing import Any
+from __future__ import annotations
 
-from ..kinematics.frames import Transform
+from collections.abc import Iterable, Iterator, Sequence
+from typing import TYPE_CHECKING, Any
+
 from ..model.graph import spanning_tree
+
+if TYPE_CHECKING:
+    from ..kinematics.frames import Transform
 
 Link = tuple[int, int, int]  # (male module, male connector, female module): numbers
 

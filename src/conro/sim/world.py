@@ -738,6 +738,7 @@ def _fold_tick(world: World, i: int, ci: Controller, t: float, step: float) -> b
     if live != pr.topo:  # nothing may appear or go silent
         return False
     folded[i] = 1
+    pr.rest()  # its next tick of its own makes its actions again
     world.nfolded += 1
     world.folds += 1
     world._fnext[i] = t + step
