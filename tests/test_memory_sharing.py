@@ -27,7 +27,8 @@ import sys
 from conro.cli.main import main
 code = main(["run", sys.argv[1], "--out", sys.argv[2]])
 assert code == 0, code
-print("IMPORTED", *(m for m in ("numpy", "conro.plan.search", "conro.kinematics.fk") if m in sys.modules))
+geometry = ("numpy", "conro.plan.search", "conro.kinematics.fk")
+print("IMPORTED", *(m for m in geometry if m in sys.modules))
 """
 
 
@@ -35,7 +36,8 @@ def test_a_big_robot_that_docks_senses_and_collides_with_nothing_imports_no_geom
     # Past COLLIDE_LIMIT modules (sim/kinematic.py) no joint motion is checked for collisions.
     scenario = tmp_path / "s.yaml"
     scenario.write_text(
-        "name: quiet\nrobot: snake:80\nuntil: 4\nevents:\n  - {at: 2, task: {module: m1, name: move}}\n"
+        "name: quiet\nrobot: snake:80\nuntil: 4\n"
+        "events:\n  - {at: 2, task: {module: m1, name: move}}\n"
     )
     got = subprocess.run(
         [sys.executable, "-c", CHILD, str(scenario), str(tmp_path / "r.json")],
