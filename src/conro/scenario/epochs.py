@@ -21,30 +21,29 @@ from ..sim.world import World
 
 def components(world: World) -> list[list[int]]:
     """Sorted lists of names of the connected components of live modules."""
-    alive, present, peer, names = world.alive, world.present, world.peer, world.names
-
-    def live(k: int) -> int:  # (nonzero: alive and in the robot)
-        return alive[k] and present[k]
+    peer, names = world.peer, world.names
+    # live: alive and in the robot, one flag a module (one pass, not a call per end)
+    live = bytes(a & p for a, p in zip(world.alive, world.present, strict=True))
 
     def neighbours(j: int) -> list[int]:
-        ends = (peer[j * 4 + c] for c in range(4))
-        return [q >> 2 for q in ends if q >= 0 and live(q >> 2)]
+        return [q >> 2 for q in peer[j * 4 : j * 4 + 4] if q >= 0 and live[q >> 2]]
 
-    live_ones = (i for i in range(len(names)) if live(i))
-    out = [sorted(comp, key=lambda k: names[k]) for comp in graph.components(live_ones, neighbours)]
+    live_ones = (i for i in range(len(names)) if live[i])
+    name = names.__getitem__
+    out = [sorted(comp, key=name) for comp in graph.components(live_ones, neighbours)]
     out.sort(key=lambda comp: [names[k] for k in comp])
     return out
 
 
 def describe(world: World, comp: Sequence[int], rules: RuleTable) -> dict[str, Any]:
     """What the component agreed on and does now: a dict of the result file's fields."""
-    names = world.names
-    negs = [world.ctl[i].neg for i in comp]
+    names, ctl = world.names, world.ctl
+    negs = [ctl[i].neg for i in comp]
     agreed = (
         all(n is not None and n.state == DONE for n in negs) and len({n.key for n in negs}) == 1
     )
     entry: dict[str, Any] = {
-        "modules": [names[i] for i in comp],
+        "modules": list(map(names.__getitem__, comp)),
         "task": None,
         "gait": None,
         "behaviors": {},
@@ -55,13 +54,14 @@ def describe(world: World, comp: Sequence[int], rules: RuleTable) -> dict[str, A
     entry["task"] = task_name(negs[0].task)
     entry["gait"] = rules.gaits[negs[0].gait]
     started = world.obs.started
+    behaviours, titles = entry["behaviors"], [b[0] for b in rules.behaviours]
     last: float | None = None
     for i in comp:
         t, index = started(i)
-        entry["behaviors"][names[i]] = rules.behaviours[index][0] if index is not None else None
+        behaviours[names[i]] = titles[index] if index is not None else None
         if t is not None:
             last = t if last is None or t > last else last
-    if all(v is not None for v in entry["behaviors"].values()):
+    if None not in behaviours.values():
         entry["converged_at"] = round(cast(float, last), 6)  # every module has started
     return entry
 
@@ -83,10 +83,9 @@ class EpochLog:
         comps = []
         for comp in components(world):
             entry = describe(world, comp, self.rules)
-            before = self.sent_at_start
-            entry["messages"] = sum(
-                world.sent_by[i] - (before[i] if i < len(before) else 0) for i in comp
-            )
+            before, sent = self.sent_at_start, world.sent_by
+            known = len(before)  # (a module added since has sent everything this epoch)
+            entry["messages"] = sum(sent[i] - (before[i] if i < known else 0) for i in comp)
             entry.update(world.motion(comp, self.start, t, entry["converged_at"]))
             comps.append(entry)
         self.epochs.append(

@@ -1,6 +1,5 @@
 """Run a checked scenario in the simulator and gather the result file (SPEC section 9)."""
 
-import json
 import os
 from collections.abc import Callable, Collection, Iterable, Iterator
 from typing import TYPE_CHECKING, Any, cast
@@ -12,6 +11,7 @@ from ..sim.build import link_ports
 from ..sim.kinematic import KinematicBody
 from ..sim.observer import Observer
 from ..sim.world import World
+from . import json_text
 from .epochs import EpochLog, components, describe
 from .load import Loaded, Source, load_scenario
 from .schema import Expect
@@ -86,8 +86,9 @@ class Result:
 
     def json_chunks(self) -> Iterator[str]:
         """to_json's text in pieces, for writing a big robot's result without holding it
-        whole (json.dumps with an indent makes all the pieces first, then joins them)."""
-        yield from json.JSONEncoder(indent=2).iterencode(self.to_dict())
+        whole (json.dumps with an indent makes all the pieces first, then joins them):
+        json.dumps(..., indent=2)'s text, its long lists written at once (json_text.py)."""
+        yield from json_text.chunks(self.to_dict())
         yield "\n"
 
 
@@ -162,7 +163,8 @@ def _world(loaded: Loaded, trace: bool, physics: "ModuleModel | None") -> World:
         observer=Observer(frames=trace, notes=None if trace else _KEPT),
         rules=loaded.rules,
     )
-    links = [link_ports(link) for link in robot.iter_links()]
+    with gc_paused():  # a tuple a link: the collector would rescan the loaded robot
+        links = [link_ports(link) for link in robot.iter_links()]
     if physics is None:
         from ..physics.model import ModuleModel
 
