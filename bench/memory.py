@@ -42,13 +42,16 @@ def parts(ctl):
             sys.getsizeof(pr.sigs) + sum(sys.getsizeof(s) for s in pr.sigs),
         ),
     ]
+    # (the link's bytes and the negotiation's remote are objects of their own in pure
+    # Python only: C arrays in the object in the compiled build, and no attribute)
     if link is not None:
-        rows += [("link", sys.getsizeof(link)), ("the link's bytearray", sys.getsizeof(link.b))]
+        rows.append(("link", sys.getsizeof(link)))
+        if hasattr(link, "b"):
+            rows.append(("the link's bytearray", sys.getsizeof(link.b)))
     if neg is not None:
-        rows += [
-            ("negotiation", sys.getsizeof(neg)),
-            ("its remote bytearray", sys.getsizeof(neg.remote)),
-        ]
+        rows.append(("negotiation", sys.getsizeof(neg)))
+        if hasattr(neg, "remote"):
+            rows.append(("its remote bytearray", sys.getsizeof(neg.remote)))
     return rows
 
 

@@ -100,7 +100,7 @@ def test_a_line_falling_after_the_last_byte_is_the_acknowledgement():
     link.on_line(end - 0.4 * P.t3, F, 0, out)  # within half of T3: drift, still an ack
     assert ("link_delivered", F, 9) in owner.calls
     assert link.state(F) == L.IDLE and link.queue is None
-    assert link.b[L.TX_TAG + F] == 1  # the sequence bit flipped, the fresh bit cleared
+    assert link.fields()[L.TX_TAG + F] == 1  # the sequence bit flipped, the fresh bit cleared
 
 
 def test_a_line_falling_exactly_half_of_t3_early_is_still_the_acknowledgement():
@@ -193,7 +193,7 @@ def test_a_lost_frame_is_sent_again_after_a_random_back_off():
     out = []
     link.on_timer(P.t1, F, token, out)
     assert owner.calls[-1] == ("link_retry", F, 9)
-    assert link.state(F) == L.BACKOFF and link.b[L.TX_TRIES + F] == 1
+    assert link.state(F) == L.BACKOFF and link.fields()[L.TX_TRIES + F] == 1
     ((slot, wait),) = timers(out)
     low = P.t2 + P.frame_time(MAX_FRAME)
     assert slot == F and low <= wait < low + P.t1
@@ -207,7 +207,7 @@ def test_a_frame_lost_max_tries_times_is_given_up():
         out = []
         link.on_timer(now, F, token, out)  # no acknowledgement by the deadline
         assert owner.calls[-1] == ("link_retry", F, 9), attempt
-        assert link.b[L.TX_TRIES + F] == attempt
+        assert link.fields()[L.TX_TRIES + F] == attempt
         (key,) = [k for op, k, _ in out if op == A.TIMER]
         link.on_line(now, F, 0, [])  # the receiver's T2 runs out: its line falls
         out = []
@@ -220,7 +220,7 @@ def test_a_frame_lost_max_tries_times_is_given_up():
     link.on_timer(now, F, token, out)
     assert owner.calls[-1] == ("link_gave_up", F, 9)
     assert owner.names().count("link_retry") == P.max_tries - 1
-    assert link.queue is None and link.b[L.TX_TRIES + F] == 0
+    assert link.queue is None and link.fields()[L.TX_TRIES + F] == 0
     # It backs off like after a retry: the receiver's line may still be High.
     assert link.state(F) == L.BACKOFF
     ((_, wait),) = timers(out)
@@ -306,7 +306,7 @@ def test_after_a_reset_the_next_frame_is_new_whatever_its_tag():
     link.reset(B, [])
     _deliver(link, B, 0, 0, 7)  # a sender that never noticed the break
     assert owner.names().count("link_received") == 2
-    assert link.b[L.TX_TAG + B] & 2  # and our own next frame is marked fresh
+    assert link.fields()[L.TX_TAG + B] & 2  # and our own next frame is marked fresh
 
 
 def test_a_bad_frame_is_reported_and_not_acknowledged():
@@ -326,17 +326,17 @@ def test_a_reset_drops_a_raised_line_forgets_the_connector_and_marks_the_next_fr
         link, _ = make()
         out = []
         link.send(0.0, c, 9, b"ab", out)  # REQ: our line is High
-        link.b[L.TX_TAG + c] = 1  # as after one frame delivered: sequence bit 1
+        link.set_field(L.TX_TAG + c, 1)  # as after one frame delivered: sequence bit 1
         out = []
         link.reset(c, out)
         assert out == [(A.LINE, c, 0)]
-        assert link.state(c) == L.IDLE and link.b[L.LINE_IN + c] == 0
-        assert link.b[L.TX_TAG + c] == 3 and link.b[L.RX_TAG + c] == 255
+        assert link.state(c) == L.IDLE and link.fields()[L.LINE_IN + c] == 0
+        assert link.fields()[L.TX_TAG + c] == 3 and link.fields()[L.RX_TAG + c] == 255
         assert link.words()[L.RX_SIG + c] == 0
         for other in range(4):
             if other != c:
-                assert link.state(other) == L.IDLE and link.b[L.TX_TAG + other] == L.TX_FRESH
-                assert link.b[L.LINE_IN + other] == 0
+                assert link.state(other) == L.IDLE and link.fields()[L.TX_TAG + other] == L.TX_FRESH
+                assert link.fields()[L.LINE_IN + other] == 0
         out = []
         link.reset(c, out)  # already idle: nothing to drop
         assert out == []
@@ -359,14 +359,18 @@ def test_after_a_reset_the_old_timer_is_stale_and_a_send_requests_anew():
 def test_a_reset_clears_the_tries_and_the_tag_of_its_connector_only():
     link, _ = make()
     for c in range(4):
-        link.b[L.RX_TRIES + c] = 5
-        link.b[L.TX_TRIES + c] = 7
-        link.b[L.TX_TAG + c] = 0  # sequence bit 0, not fresh
+        link.set_field(L.RX_TRIES + c, 5)
+        link.set_field(L.TX_TRIES + c, 7)
+        link.set_field(L.TX_TAG + c, 0)  # sequence bit 0, not fresh
     link.reset(2, [])
-    assert link.b[L.RX_TRIES + 2] == 0 and link.b[L.TX_TRIES + 2] == 0
-    assert link.b[L.TX_TAG + 2] == L.TX_FRESH  # sequence 0 kept, marked fresh
+    assert link.fields()[L.RX_TRIES + 2] == 0 and link.fields()[L.TX_TRIES + 2] == 0
+    assert link.fields()[L.TX_TAG + 2] == L.TX_FRESH  # sequence 0 kept, marked fresh
     for c in (0, 1, 3):
-        assert (link.b[L.RX_TRIES + c], link.b[L.TX_TRIES + c], link.b[L.TX_TAG + c]) == (5, 7, 0)
+        assert (
+            link.fields()[L.RX_TRIES + c],
+            link.fields()[L.TX_TRIES + c],
+            link.fields()[L.TX_TAG + c],
+        ) == (5, 7, 0)
 
 
 def test_answers_without_data_are_counted_on_their_own_connector():
@@ -375,7 +379,7 @@ def test_answers_without_data_are_counted_on_their_own_connector():
     link.on_line(0.0, F, 1, out)
     (key,) = [k for op, k, _ in out if op == A.TIMER]
     link.on_timer(0.1, F, key >> SLOT_BITS, [])
-    assert link.b[L.RX_TRIES + F] == 1 and link.b[L.RX_TRIES + 0] == 0
+    assert link.fields()[L.RX_TRIES + F] == 1 and link.fields()[L.RX_TRIES + 0] == 0
 
 
 def test_copies_and_signatures_are_kept_per_connector():

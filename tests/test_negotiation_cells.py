@@ -152,7 +152,7 @@ def test_a_better_explore_makes_the_module_join_with_that_connector_as_parent():
     assert neg.key == BIG and neg.parent == B and neg.task == STOP and neg.state == ACTIVE
     assert neg.mask == 1 << F | 1 << L | 1 << B  # the parent is there: it just spoke
     assert neg.waiting == neg.sent == 1 << F | 1 << L
-    assert neg.remote[B] == 8 | 4 | F
+    assert neg.remotes()[B] == 8 | 4 | F
     assert sorted(c for c, _, _ in ctl.take()) == [L, F]
     assert neg.max_gen == 9 and neg.max_epoch == 9
 
@@ -173,7 +173,7 @@ def test_the_same_key_from_a_connector_we_wait_on_is_its_answer_a_closing_loop()
     neg.give(0.0, MOVE, 0, [])
     ctl.take()
     neg.on_explore(0.1, F, MOVE, neg.key, B, [])
-    assert neg.waiting == 1 << B and neg.remote[F] == 8 | B
+    assert neg.waiting == 1 << B and neg.remotes()[F] == 8 | B
     assert ctl.take() == []  # nothing to answer: it has our key already
 
 

@@ -112,7 +112,7 @@ def drive_note(neg, ctl, out):
         neg.on_explore(1.0, B, MOVE, SMALL, F, out)  # a worse key crossing ours on B
     else:
         neg.on_explore(1.0, c, MOVE, neg.key, B | 4, out)  # our key again from F
-        assert neg.remote[c] == 8 | 4 | B
+        assert neg.remotes()[c] == 8 | 4 | B
     assert (neg.key, neg.waiting, kinds(ctl)) == (key, waiting, [])
 
 

@@ -1,10 +1,10 @@
 # Cython declarations for link.py (the optional compiled build, setup.py).  The .py file
 # is the source and runs as it is on CPython and MicroPython; this only makes the link
 # layer an extension type with C fields.  `up` stays any object (tests drive the machine
-# with stand-ins for the controller); connector numbers are C longs.  The tokens and the
-# times are C arrays in the object (no array objects of their own); they are not
-# attributes from Python (a list copy would take writes silently): words() and times()
-# read them.
+# with stand-ins for the controller); connector numbers are C longs.  The bytes, the
+# tokens and the times are C arrays in the object (no bytearray or array objects of their
+# own: 81 bytes a module for the bytes alone); they are not attributes from Python (a copy
+# would take writes silently): fields(), words() and times() read them.
 
 cimport cython
 from conro.core.params cimport LinkParams
@@ -18,7 +18,7 @@ cdef class Link:
     cdef public LinkParams p
     cdef public Rng rng
     cdef public object sigs
-    cdef public bytearray b
+    cdef unsigned char b[24]
     cdef unsigned short h[8]
     cdef double t[8]
     cdef public object queue

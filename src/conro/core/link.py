@@ -17,8 +17,9 @@ action and the states it may lead to; the Link dispatches through that table and
 else, and docs/protocol.md's diagram is drawn from it.  An event with no row is illegal:
 it is counted (Link.illegal), reported (NOTE illegal) and changes nothing.
 
-State lives in small per-connector arrays, and the whole object is made on a module's first
-communication: a module that only probes carries none of it.
+State lives in small per-connector arrays (C arrays in the compiled build, link.pxd: read
+them through fields(), words() and times()), and the whole object is made on a module's
+first communication: a module that only probes carries none of it.
 """
 
 from array import array
@@ -159,12 +160,26 @@ class Link:
 
     def busy_mask(self):
         """Connectors in the middle of a handshake, as a mask."""
-        b = self.b
-        return (1 if b[0] else 0) | (2 if b[1] else 0) | (4 if b[2] else 0) | (8 if b[3] else 0)
+        return (
+            (1 if self.b[0] else 0)
+            | (2 if self.b[1] else 0)
+            | (4 if self.b[2] else 0)
+            | (8 if self.b[3] else 0)
+        )
 
     # readable views for tests and tools
     def state(self, c):
         return self.b[STATE + c]
+
+    def fields(self):
+        """b as a list: per connector c, [STATE + c] its state, [LINE_IN + c] the
+        neighbour's line, [TX_TAG + c], [RX_TAG + c], [TX_TRIES + c], [RX_TRIES + c]."""
+        return [self.b[k] for k in range(24)]
+
+    def set_field(self, k, value):
+        """Set b[k] (tests and tools: a state the machine would take several frames to
+        reach)."""
+        self.b[k] = value
 
     def words(self):
         """h as a list: [TOKEN + c] each connector's timer token, [RX_SIG + c] the

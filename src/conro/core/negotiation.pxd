@@ -4,7 +4,8 @@
 # lookup on a Python class) and whose methods call one another directly.  Everything
 # stays a Python object: `ctl` (tests drive it with a stand-in for the controller), the
 # keys, the counts and the times, but for the lead and the time reference: C doubles (a
-# float object of its own each, per module, otherwise; they are only ever floats).
+# float object of its own each, per module, otherwise; they are only ever floats), and
+# what is known of the neighbours: four C bytes (a bytearray of its own otherwise).
 
 cdef class Negotiation:
     cdef public object ctl
@@ -17,7 +18,7 @@ cdef class Negotiation:
     cdef public object sent
     cdef public object children
     cdef public object mask
-    cdef public bytearray remote
+    cdef unsigned char remote[4]
     cdef public object acc
     cdef public object flags
     cdef public object found

@@ -219,6 +219,11 @@ class Negotiation:
         # info) or None, answered once it has (replay_heard).
         self.heard = None
 
+    def remotes(self):
+        """remote as a list: what we know of the neighbour on each connector (_KNOWN,
+        _CONNECTOR, _SPINE bits; a C array in the compiled build)."""
+        return [self.remote[c] for c in range(4)]
+
     # -- starting a tree ---------------------------------------------------------------
     def give(self, now, task, priority, out):
         """A task given from outside.  Outranked by the tree we are in: noted, dropped.
