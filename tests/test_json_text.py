@@ -3,10 +3,12 @@ result may hold (and on values it never holds: tuples, numbers as keys, NaN)."""
 
 import json
 import math
+from unittest.mock import patch
 
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from conro.scenario import json_text
 from conro.scenario.json_text import chunks
 
 TEXT = st.text(alphabet=st.characters(codec="utf-8"), max_size=6)
@@ -56,4 +58,17 @@ def test_a_result_shaped_value():
         ],
         "expect": [],
     }
+    assert "".join(chunks(value)) == json.dumps(value, indent=2)
+
+
+@settings(max_examples=200, deadline=None)
+@given(VALUE)
+def test_the_same_text_when_long_lists_are_cut_into_many_slices(value):
+    with patch.object(json_text, "_SLICE", 2):
+        assert "".join(chunks(value)) == json.dumps(value, indent=2)
+
+
+def test_lists_and_dicts_longer_than_a_slice():
+    names = [f"m{i}" for i in range(5000)]
+    value = {"modules": names, "behaviors": {n: "tail" for n in names}, "links": names[:2049]}
     assert "".join(chunks(value)) == json.dumps(value, indent=2)

@@ -2,18 +2,21 @@
 
 With an indent, the json module encodes in Python, one piece per value (600,000 pieces
 for the module and link lists of a 100,000-module result).  Here the dicts and lists are
-walked the same way, but a list of strings (those long lists) is one join of the C
-encoder's strings, and any other value is json.dumps'd whole and indented where it sits
-(JSON text has no raw line breaks inside its strings, so indenting a value's lines is
-exact).  The text is the same, byte for byte (tests/test_json_text.py).
+walked the same way, but a list of strings (those long lists) is joined from the C
+encoder's strings a slice at a time, and any other value is json.dumps'd whole and
+indented where it sits (JSON text has no raw line breaks inside its strings, so indenting
+a value's lines is exact).  The text is the same, byte for byte (tests/test_json_text.py).
 """
 
 import json
 from collections.abc import Iterator
+from itertools import islice
 from json.encoder import encode_basestring_ascii  # what json.dumps uses (ensure_ascii)
 from typing import Any
 
 _INDENT = "  "
+_SLICE = 2048  # items of a long list or dict joined at once (the text of all: 20 MiB)
+_enc = encode_basestring_ascii
 
 
 def chunks(obj: Any) -> Iterator[str]:
@@ -30,7 +33,10 @@ def _value(obj: Any, level: int) -> Iterator[str]:
     elif kind is list and obj:
         if all(type(x) is str for x in obj):
             inner = "\n" + _INDENT * (level + 1)
-            yield "[" + inner + ("," + inner).join(map(encode_basestring_ascii, obj))
+            between = "," + inner
+            for k in range(0, len(obj), _SLICE):
+                part = obj[k : k + _SLICE]
+                yield ("[" if k == 0 else ",") + inner + between.join(map(_enc, part))
             yield "\n" + _INDENT * level + "]"
         else:
             yield from _list(obj, level)
@@ -42,8 +48,13 @@ def _value(obj: Any, level: int) -> Iterator[str]:
 def _dict(obj: dict[str, Any], level: int) -> Iterator[str]:
     inner = "\n" + _INDENT * (level + 1)
     if all(type(v) is str for v in obj.values()):  # {name: behaviour} of a big component
-        enc = encode_basestring_ascii
-        yield "{" + inner + ("," + inner).join(enc(k) + ": " + enc(v) for k, v in obj.items())
+        between = "," + inner
+        items = iter(obj.items())
+        opening = "{"
+        while part := list(islice(items, _SLICE)):
+            text = between.join(_enc(key) + ": " + _enc(value) for key, value in part)
+            yield opening + inner + text
+            opening = ","
     else:
         first = True
         for key, value in obj.items():
