@@ -144,16 +144,17 @@ def test_the_result_and_trace_files_are_written_in_pieces_with_the_api_s_bytes(t
 def test_a_text_written_in_pieces_is_whole_or_not_there(tmp_path):
     from conro.cli.files import stream_atomic
 
+    # 3 MB in all: written a MiB at a time, so that the cut comes after some writes
     def pieces(fail):
         for k in range(10_000):
             if fail and k == 5000:
                 raise RuntimeError("cut off")
-            yield f"{k}\n"
+            yield f"{k}\n" * 60
 
     path = tmp_path / "x.txt"
     with pytest.raises(RuntimeError):
         stream_atomic(path, pieces(fail=True))
     assert list(tmp_path.iterdir()) == []
     stream_atomic(path, pieces(fail=False))
-    assert path.read_text() == "".join(f"{k}\n" for k in range(10_000))
+    assert path.read_text() == "".join(f"{k}\n" * 60 for k in range(10_000))
     assert [p.name for p in tmp_path.iterdir()] == ["x.txt"]

@@ -25,17 +25,20 @@ def stream_atomic(path: str | os.PathLike[str], chunks: Iterable[str]) -> None:
     def write(tmp: Path) -> None:
         with open(tmp, "w", encoding="utf-8") as fh:
             batch: list[str] = []
+            size = 0
             for chunk in chunks:
                 batch.append(chunk)
-                if len(batch) == _BATCH:
+                size += len(chunk)
+                if size >= _BATCH:
                     fh.write("".join(batch))
                     batch.clear()
+                    size = 0
             fh.write("".join(batch))
 
     save_atomic(path, write)
 
 
-_BATCH = 4096  # pieces a write: few enough to hold, many enough to keep writes few
+_BATCH = 1 << 20  # characters a write: little to hold, and writes few
 
 
 def save_atomic(path: str | os.PathLike[str], draw: Callable[[Path], object]) -> None:
