@@ -108,7 +108,7 @@ def _split_end(text: str, end: str) -> tuple[str, str]:
 
 # The canonical text 'A.c-B.b' (male end first: how links are written and stored), names
 # by names.py's rule: one match instead of the checks below, for the million links of a
-# big robot's file (3.5 to 1.1 µs a link).  Anything else takes the checks' path.
+# big robot's file (0.6 µs a link instead of 1.4).  Anything else takes the checks' path.
 _CANONICAL = re.compile(r"([^\s.\-]+)\.([lrf])-([^\s.\-]+)\.b")
 
 

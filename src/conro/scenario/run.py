@@ -87,7 +87,7 @@ class Result:
     def json_chunks(self) -> Iterator[str]:
         """to_json's text in pieces, for writing a big robot's result without holding it
         whole (json.dumps with an indent makes all the pieces first, then joins them):
-        json.dumps(..., indent=2)'s text, its long lists written at once (json_text.py)."""
+        json.dumps(..., indent=2)'s text, its long lists a slice at a time (json_text.py)."""
         yield from json_text.chunks(self.to_dict())
         yield "\n"
 

@@ -49,7 +49,7 @@ from ..kinematics.receiver import Infrared
 from .pieces import Link, Piece, adjacency, links, reach, tree_path
 
 # The geometry (numpy) is imported where poses are first needed: a run that never docks,
-# senses or checks a collision does not load it (big robots: half of the imports' memory).
+# senses or checks a collision does not load it (a third of the imports' memory: 18 MiB).
 if TYPE_CHECKING:
     from ..kinematics.fk import Poses
     from ..kinematics.frames import ConnectorPose, Dimensions, Transform
