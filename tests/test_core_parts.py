@@ -329,7 +329,7 @@ def test_the_busy_mask_has_a_bit_for_each_connector_in_a_handshake():
     ):
         link = Link(None, LinkParams(), (4, 5, 6, 7), rng.Rng(1))
         for c, busy in enumerate(states):
-            link.b[c] = 2 if busy else 0  # any state but IDLE is busy
+            link.set_field(c, 2 if busy else 0)  # any state but IDLE is busy
         assert link.busy_mask() == sum(1 << c for c, busy in enumerate(states) if busy)
 
 

@@ -47,8 +47,8 @@ def fire_link(link, now, event, meet):
     elif event == L.FRAME:
         link.on_frame(now, F, encode_frame(9, 0, b"y", 1, 99), out)
     elif event == L.TIMER_DUE:  # the guard: a line held High, answered max_tries times
-        link.b[L.LINE_IN + F] = 1
-        link.b[L.RX_TRIES + F] = PARAMS.max_tries - 1 if meet else 0
+        link.set_field(L.LINE_IN + F, 1)
+        link.set_field(L.RX_TRIES + F, PARAMS.max_tries - 1 if meet else 0)
         link.on_timer(now, F, link.words()[L.TOKEN + F], out)
     else:
         link.send(now, F, 9, b"z", out)

@@ -151,13 +151,16 @@ def test_a_neighbour_gone_resets_the_connectors_link_state():
     world = make_world("snake:2", params=P, seed=3)
     world.run(T0)
     link = world.controller("m1").link or world.controller("m1")._link()
-    link.b[link_module().RX_TAG + 3] = 1
-    link.b[link_module().TX_TAG + 3] = 1
+    link.set_field(link_module().RX_TAG + 3, 1)
+    link.set_field(link_module().TX_TAG + 3, 1)
     world.schedule(T0, "fail", "m2")
     world.schedule(T0 + 0.01, "send", ("m1", 3, b"x"))
     world.run(T0 + 0.2)
     assert world.controller("m1").topology == 0
-    assert link.b[link_module().RX_TAG + 3] == 255 and link.b[link_module().TX_TAG + 3] == 3
+    assert (
+        link.fields()[link_module().RX_TAG + 3] == 255
+        and link.fields()[link_module().TX_TAG + 3] == 3
+    )
 
 
 def link_module():
