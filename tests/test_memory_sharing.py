@@ -19,6 +19,7 @@ from conro.core.registry import timer_key
 from conro.model import ConfigurationError
 from conro.model.links import parse_link
 from conro.scenario import run_scenario
+from conro.sim.build import make_world
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -117,3 +118,14 @@ def test_the_fast_path_of_parse_link_agrees_with_its_checks(m1, c1, m2, c2):
     assert fast == checked
     if not isinstance(fast, str):  # a Link: its names are the interned strings
         assert fast[0] is sys.intern(fast[0]) and fast[2] is sys.intern(fast[2])
+
+
+def test_a_folded_module_holds_no_cached_tick_actions():
+    # The host folds a quiet module's ticks (sim/world.py) and tells its prober to rest.
+    world = make_world("snake:20", seed=1)
+    world.run(10.0)
+    folded = [i for i in range(len(world.names)) if world.folded[i]]
+    assert folded
+    assert all(world.ctl[i].prober._cache is None for i in folded)
+    awake = [i for i in range(len(world.names)) if not world.folded[i]]
+    assert all(world.ctl[i].prober._cache is not None for i in awake)
