@@ -141,6 +141,33 @@ def test_the_result_and_trace_files_are_written_in_pieces_with_the_api_s_bytes(t
     assert trace.read_text().count("\n") == len(result.world.obs.records)
 
 
+def test_a_text_written_in_pieces_is_written_a_batch_at_a_time(tmp_path, monkeypatch):
+    import conro.cli.files as files
+
+    writes = []
+
+    class Recording:
+        def __init__(self, fh):
+            self.fh = fh
+
+        def __enter__(self):
+            return self
+
+        def __exit__(self, *exc):
+            self.fh.close()
+
+        def write(self, text):
+            writes.append(len(text))
+            self.fh.write(text)
+
+    real = open
+    monkeypatch.setattr(files, "_BATCH", 10)
+    monkeypatch.setattr(files, "open", lambda *a, **k: Recording(real(*a, **k)), raising=False)
+    files.stream_atomic(tmp_path / "x.txt", ("abc" for _ in range(10)))
+    assert (tmp_path / "x.txt").read_text() == "abc" * 10
+    assert writes == [12, 12, 6]  # 10 characters or more a write, then what is left
+
+
 def test_a_text_written_in_pieces_is_whole_or_not_there(tmp_path):
     from conro.cli.files import stream_atomic
 

@@ -50,9 +50,14 @@ def test_a_big_robot_that_docks_senses_and_collides_with_nothing_imports_no_geom
 
 
 def test_a_scenario_with_a_loop_still_closes_it_through_the_planner():
-    # The loop closer is imported on first use (scenario/run.py): the loop's joints move.
-    res = run_scenario(ROOT / "scenarios" / "loop-roll.yaml")
-    assert any(a != 0.0 for a in res.world.body.angles)
+    # The loop closer is imported on first use (scenario/run.py): once the world is built,
+    # before any joint is commanded, the loop's joints are bent to close it (a straight
+    # loop of 8, left open, would have them all at 0).
+    built = []  # the joints' angles as the world is built (the run moves them after)
+    run_scenario(
+        ROOT / "scenarios" / "loop-roll.yaml", setup=lambda w: built.append(list(w.body.angles))
+    )
+    assert sum(1 for a in built[0] if abs(a) > 0.5) >= 4
 
 
 def test_a_controller_keeps_no_list_of_actions_between_events():
@@ -83,6 +88,15 @@ def test_equal_decoded_keys_roles_and_counts_are_one_object_and_unequal_ones_are
     assert other[1] == (3, 1, 2, 5) and other[1] is not a[1]
     again = messages.decode_sync(messages.encode_sync(key))
     assert again[0] == key  # the last one decoded was another key: a new tuple, equal
+    # every decoder hands out the shared key, the echo its role too
+    counts = (3, 2, 1, 0, 0, 1)
+    echo = messages.decode_echo(messages.encode_echo(key, 1, counts, 0, (1, 2, 3, 0)))
+    assert echo[0] is again[0]
+    echo2 = messages.decode_echo(messages.encode_echo(key, 2, counts, 0, (1, 2, 3, 0)))
+    assert echo2[4] is echo[4] and echo2[4] == (1, 2, 3, 0)
+    explore = messages.decode_explore(messages.encode_explore(1, key, 0))
+    assert explore[1] is again[0]
+    assert messages.decode_sync(messages.encode_sync(key))[0] is again[0]
 
 
 def test_a_prober_that_rested_makes_the_same_tick_actions_again():

@@ -25,6 +25,7 @@ cdef class Link:
     cdef public object illegal
 
     cpdef send(self, now, long c, kind, payload, out)
+    @cython.locals(b=cython.p_uchar)  # the bytes in place (a copy of them otherwise)
     cpdef long busy_mask(self) except? -1
     cpdef on_line(self, now, long c, level, out)
     cpdef on_frame(self, now, long c, data, out)

@@ -160,12 +160,8 @@ class Link:
 
     def busy_mask(self):
         """Connectors in the middle of a handshake, as a mask."""
-        return (
-            (1 if self.b[0] else 0)
-            | (2 if self.b[1] else 0)
-            | (4 if self.b[2] else 0)
-            | (8 if self.b[3] else 0)
-        )
+        b = self.b
+        return (1 if b[0] else 0) | (2 if b[1] else 0) | (4 if b[2] else 0) | (8 if b[3] else 0)
 
     # readable views for tests and tools
     def state(self, c):

@@ -13,7 +13,7 @@ from typing import NamedTuple
 from conro.core.ports import NAMES
 from conro.model.connectors import FEMALE_LETTER, LETTERS, MALE_LETTERS, Port
 from conro.model.errors import ConfigurationError
-from conro.model.names import is_module_name
+from conro.model.names import NAME_PATTERN, is_module_name
 
 _RULE = (
     "a link joins a male connector (l, r or f) of one module to the back connector (b) of another"
@@ -109,7 +109,9 @@ def _split_end(text: str, end: str) -> tuple[str, str]:
 # The canonical text 'A.c-B.b' (male end first: how links are written and stored), names
 # by names.py's rule: one match instead of the checks below, for the million links of a
 # big robot's file (0.6 µs a link instead of 1.4).  Anything else takes the checks' path.
-_CANONICAL = re.compile(r"([^\s.\-]+)\.([lrf])-([^\s.\-]+)\.b")
+_CANONICAL = re.compile(
+    rf"({NAME_PATTERN})\.([{''.join(MALE_LETTERS)}])-({NAME_PATTERN})\.{FEMALE_LETTER}"
+)
 
 
 def parse_link(text: object) -> Link:

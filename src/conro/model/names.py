@@ -10,7 +10,8 @@ from typing import TypeGuard
 
 from conro.model.errors import ConfigurationError
 
-_NAME = re.compile(r"[^\s.\-]+")
+NAME_PATTERN = r"[^\s.\-]+"  # (links.py matches canonical link texts with it)
+_NAME = re.compile(NAME_PATTERN)
 
 
 def is_module_name(name: object) -> TypeGuard[str]:

@@ -31,7 +31,7 @@ def components(world: World) -> list[list[int]]:
     live_ones = (i for i in range(len(names)) if live[i])
     name = names.__getitem__
     out = [sorted(comp, key=name) for comp in graph.components(live_ones, neighbours)]
-    out.sort(key=lambda comp: [names[k] for k in comp])
+    out.sort(key=lambda comp: list(map(name, comp)))
     return out
 
 

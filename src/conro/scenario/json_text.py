@@ -27,48 +27,36 @@ def chunks(obj: Any) -> Iterator[str]:
 def _value(obj: Any, level: int) -> Iterator[str]:
     kind = type(obj)
     if kind is str:
-        yield encode_basestring_ascii(obj)
+        yield _enc(obj)
     elif kind is dict and obj and all(type(k) is str for k in obj):
-        yield from _dict(obj, level)
-    elif kind is list and obj:
-        if all(type(x) is str for x in obj):
-            inner = "\n" + _INDENT * (level + 1)
-            between = "," + inner
-            for k in range(0, len(obj), _SLICE):
-                part = obj[k : k + _SLICE]
-                yield ("[" if k == 0 else ",") + inner + between.join(map(_enc, part))
-            yield "\n" + _INDENT * level + "]"
+        inner = "\n" + _INDENT * (level + 1)
+        if all(type(v) is str for v in obj.values()):  # {name: behaviour} of a component
+            yield from _joined((_enc(k) + ": " + _enc(v) for k, v in obj.items()), "{", inner)
         else:
-            yield from _list(obj, level)
+            opening = "{"
+            for key, value in obj.items():
+                yield opening + inner + _enc(key) + ": "
+                opening = ","
+                yield from _value(value, level + 1)
+        yield "\n" + _INDENT * level + "}"
+    elif kind is list and obj:
+        inner = "\n" + _INDENT * (level + 1)
+        if all(type(x) is str for x in obj):  # the modules and links of a component
+            yield from _joined(map(_enc, obj), "[", inner)
+        else:
+            opening = "["
+            for value in obj:
+                yield opening + inner
+                opening = ","
+                yield from _value(value, level + 1)
+        yield "\n" + _INDENT * level + "]"
     else:  # a number, None, an empty or unusual container: as json.dumps does
-        text = json.dumps(obj, indent=2)
-        yield text.replace("\n", "\n" + _INDENT * level) if level else text
+        yield json.dumps(obj, indent=2).replace("\n", "\n" + _INDENT * level)
 
 
-def _dict(obj: dict[str, Any], level: int) -> Iterator[str]:
-    inner = "\n" + _INDENT * (level + 1)
-    if all(type(v) is str for v in obj.values()):  # {name: behaviour} of a big component
-        between = "," + inner
-        items = iter(obj.items())
-        opening = "{"
-        while part := list(islice(items, _SLICE)):
-            text = between.join(_enc(key) + ": " + _enc(value) for key, value in part)
-            yield opening + inner + text
-            opening = ","
-    else:
-        first = True
-        for key, value in obj.items():
-            yield ("{" if first else ",") + inner + encode_basestring_ascii(key) + ": "
-            first = False
-            yield from _value(value, level + 1)
-    yield "\n" + _INDENT * level + "}"
-
-
-def _list(obj: list[Any], level: int) -> Iterator[str]:
-    inner = "\n" + _INDENT * (level + 1)
-    first = True
-    for value in obj:
-        yield ("[" if first else ",") + inner
-        first = False
-        yield from _value(value, level + 1)
-    yield "\n" + _INDENT * level + "]"
+def _joined(items: Iterator[str], opening: str, inner: str) -> Iterator[str]:
+    """Encoded items, each on its own line after `inner`, `_SLICE` of them a piece."""
+    between = "," + inner
+    while part := list(islice(items, _SLICE)):
+        yield opening + inner + between.join(part)
+        opening = ","
