@@ -108,3 +108,15 @@ def test_a_bad_json_scenario_is_refused_with_exit_2(text, reason, tmp_path, caps
 def test_a_missing_json_scenario_cannot_be_read(tmp_path):
     with pytest.raises(ScenarioError, match="cannot read the scenario"):
         load_scenario(str(tmp_path / "nosuch.json"))
+
+
+def test_a_run_takes_the_loaded_robot_and_a_second_run_rebuilds_it():
+    loaded = load_scenario(ROOT / "scenarios" / "snake-cut.yaml")
+    robot = loaded.robot
+    links, modules = sorted(map(str, robot.iter_links())), robot.modules
+    first = run_scenario(loaded).to_json()
+    assert loaded._robot is None  # handed to the world, not held through the run
+    again = loaded.robot  # built again from the file's robot
+    assert again is not robot
+    assert again.modules == modules and sorted(map(str, again.iter_links())) == links
+    assert run_scenario(loaded).to_json() == first

@@ -60,7 +60,7 @@ class Loaded:
         self.where = where  # the file (or "<scenario>") for messages
         self.base = base  # the folder relative paths are taken from
         self.model = model
-        self.robot = robot  # the initial Configuration
+        self._robot: Configuration | None = robot  # the initial Configuration
         self.params = params
         self.rules = rules
         # [(at, index, kind, value)] in time order; a task's value is (module, core task,
@@ -69,6 +69,20 @@ class Loaded:
         self.physics = physics  # a physics ModuleModel, or None for the simulator
         # the docking receivers' model, the same in both hosts
         self.infrared = infrared if infrared is not None else Infrared()
+
+    @property
+    def robot(self) -> Configuration:
+        """The initial Configuration (built again from the file's robot if a run took it)."""
+        if self._robot is None:
+            self._robot = configuration(robot_spec(self.model))
+        return self._robot
+
+    def take_robot(self) -> Configuration:
+        """The initial Configuration, handed over to a run's world, which keeps its own
+        tables: a big robot's is then not held twice through the run (about 280 bytes a
+        module: the slots, their lists and the links).  The next reader builds it again."""
+        robot, self._robot = self.robot, None
+        return robot
 
 
 def _key_path(loc: Iterable[int | str]) -> str:
@@ -149,13 +163,8 @@ def load_scenario(source: Source) -> Loaded:
         msg = err["msg"].removeprefix("Value error, ")
         raise ScenarioError(where, _key_path(loc), msg) from None
     physics = _physics(where, model.physics)
-    if isinstance(model.robot, str):
-        # `tree:N` is drawn with the scenario's seed, so a sweep over seeds varies the tree.
-        spec = seeded(model.robot, model.seed)
-    else:
-        spec = model.robot.model_dump()
     try:
-        robot = configuration(spec)
+        robot = configuration(robot_spec(model))
     except ConfigurationError as e:
         raise ScenarioError(where, "robot", str(e)) from None
     given = {k: v for k, v in model.link.model_dump().items() if v is not None}
@@ -185,6 +194,14 @@ def load_scenario(source: Source) -> Loaded:
     given_ir = {k: v for k, v in model.infrared.model_dump().items() if v is not None}
     infrared = Infrared(**given_ir)
     return Loaded(where, base, model, robot, params, rules, events, physics, infrared)
+
+
+def robot_spec(model: Scenario) -> Any:
+    """The scenario's robot as conro.model.configuration takes it."""
+    if isinstance(model.robot, str):
+        # `tree:N` is drawn with the scenario's seed, so a sweep over seeds varies the tree.
+        return seeded(model.robot, model.seed)
+    return model.robot.model_dump()
 
 
 def _module_model() -> "ModuleModel":

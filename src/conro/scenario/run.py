@@ -157,7 +157,7 @@ def _expectations(world: World, loaded: Loaded, checks: list[dict[str, Any]]) ->
 
 
 def _world(loaded: Loaded, trace: bool, physics: "ModuleModel | None") -> World:
-    robot = loaded.robot
+    robot = loaded.take_robot()
     kw: dict[str, Any] = dict(
         seed=loaded.model.seed,
         observer=Observer(frames=trace, notes=None if trace else _KEPT),
