@@ -40,7 +40,8 @@ def test_a_plain_document_is_the_loaders_data_to_the_type():
     got, want = _streamed(PLAIN), yaml.load(PLAIN, Loader=_FAST)
     assert got == want and repr(got) == repr(want)
     assert got["when"] == datetime.date(2001, 12, 14) and got["tagged"] == "12"
-    assert got["number"] == 12 and got["flag"] is True and got["none"] is None and got[1] == "an int key"
+    assert got["number"] == 12 and got["flag"] is True and got["none"] is None
+    assert got[1] == "an int key"
 
 
 @pytest.mark.parametrize(
