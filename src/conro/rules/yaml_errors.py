@@ -1,7 +1,7 @@
 """Reading YAML (scenario, rule and sweep files): fast, and its errors in one line."""
 
-from collections.abc import Hashable
-from typing import Any
+from collections.abc import Callable, Hashable
+from typing import Any, cast
 
 import yaml
 from yaml.events import (
@@ -61,7 +61,7 @@ def _streamed(text: str) -> Any:
     once and dropped.  The values are the loader's own: each scalar's tag is resolved by
     the same resolver and built by the same SafeConstructor function; what that path does
     not cover raises _Unusual, and the caller loads the text with PyYAML's loader."""
-    loader = _FAST(text)
+    loader: Any = cast(Any, _FAST)(text)
     try:
         if loader.yaml_path_resolvers:  # pragma: no cover - none in the safe loader
             raise _Unusual
@@ -79,7 +79,7 @@ def _streamed(text: str) -> Any:
         loader.dispose()
 
 
-def _value(loader: Any, event: Any, get: Any) -> Any:
+def _value(loader: Any, event: Any, get: Callable[[], Any]) -> Any:
     """The value of the node that starts with event (its events read up to its end)."""
     if getattr(event, "anchor", None) is not None:
         raise _Unusual
@@ -92,7 +92,8 @@ def _value(loader: Any, event: Any, get: Any) -> Any:
         build = loader.yaml_constructors.get(tag)
         if build is None or tag in (_SEQ, _MAP):
             raise _Unusual
-        node = ScalarNode(tag, event.value, event.start_mark, event.end_mark, event.style)
+        marks: Any = (event.start_mark, event.end_mark)  # (libyaml's own Mark class)
+        node = ScalarNode(tag, event.value, *marks, event.style)
         return build(loader, node)
     if isinstance(event, SequenceStartEvent):
         if tag is None or tag == "!":
