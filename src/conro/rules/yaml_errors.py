@@ -92,8 +92,9 @@ def _value(loader: Any, event: Any, get: Callable[[], Any]) -> Any:
         build = loader.yaml_constructors.get(tag)
         if build is None or tag in (_SEQ, _MAP):
             raise _Unusual
-        marks: Any = (event.start_mark, event.end_mark)  # (libyaml's own Mark class)
-        node = ScalarNode(tag, event.value, *marks, event.style)
+        start: Any = event.start_mark  # (libyaml's own Mark class)
+        end: Any = event.end_mark
+        node = ScalarNode(tag, event.value, start, end, event.style)
         return build(loader, node)
     if isinstance(event, SequenceStartEvent):
         if tag is None or tag == "!":
