@@ -82,15 +82,23 @@ def test_the_build_is_the_one_asked_for():
     assert conro.build().startswith("compiled") == bool(got)
 
 
-def test_the_queue_keeps_its_keys_in_arrays_only_when_compiled():
-    # The keyed heap is the compiled build's (C arrays); pure Python keeps heapq's, faster
-    # there (sim/engine.py): the same pops either way, so only this tells them apart.
+def test_the_queue_keeps_its_entries_in_arrays_only_when_compiled():
+    # The entries as arrays are the compiled build's (C arrays); pure Python keeps
+    # heapq's heap of tuples, faster there (sim/engine.py): the same pops either way, so
+    # only this tells them apart.
     from conro.sim import engine
 
     assert engine.KEYED == ("conro.sim.engine" in conro.compiled())
     eng = engine.Engine()
     eng.at(0.0, 0, 1)
-    assert (len(eng.tk), eng.n) == ((16, 1) if engine.KEYED else (0, 0))
+    eng.at(1.0, 2, 3, "a", "b")  # a later bucket
+    if engine.KEYED:
+        assert (len(eng.hk), eng.n, len(eng.cur)) == (16, 1, 0)
+        block = eng.far[80]
+        assert (block.n, block.tk[0], block.kd[0], block.mi[0], block.a[0]) == (1, 1.0, 2, 3, "a")
+    else:
+        assert (len(eng.hk), eng.n, len(eng.cur)) == (0, 0, 1)
+        assert eng.far[80] == [(1.0, 2, 2, 3, "a", "b")]
 
 
 def test_the_state_kept_in_c_arrays_is_read_through_methods_only_when_compiled():

@@ -84,10 +84,12 @@ def test_what_a_run_made_is_left_to_the_oldest_generation(monkeypatch):
     gc.disable()  # no collection in between: where the run left things is what is seen
     try:
         world.run(3.0)
-        entry = world.engine.first()  # queued during the run
-        assert entry is not None and gc.is_tracked(entry)
-        assert not _in_generation([entry], 0) and not _in_generation([entry], 1)
-        assert _in_generation([entry], 2)
+        # a later bucket's entries, queued during the run (a list of tuples in pure
+        # Python, a Block of arrays compiled: sim/engine.py)
+        made = list(world.engine.far.values())
+        assert made and all(gc.is_tracked(x) for x in made)
+        assert not _in_generation(made, 0) and not _in_generation(made, 1)
+        assert all(_in_generation([x], 2) for x in made)
     finally:
         (gc.enable if was else gc.disable)()
 

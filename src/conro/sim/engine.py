@@ -17,16 +17,27 @@ single heap's depth: a robot of N modules keeps about N probing ticks queued, an
 from a heap of a hundred thousand entries walks 17 levels of tuples scattered in memory,
 while `cur` holds one bucket's share of them.
 
-The heap's keys are kept beside its entries, in two flat arrays (`tk`: each entry's time
-as a double, exact for any time a run reaches; `sq`: its sequence number), so that a sift
-compares numbers in one block of memory instead of tuples and the float objects they
-point to, scattered over the heap of a big robot's process (in the compiled build the
-arrays are read as C arrays, engine.pxd).  `cur[k]`, `tk[k]` and `sq[k]` are one entry,
-for k below `n`; the three grow together, by doubling.  On the pure-Python path those
-sifts, written out in Python, would be slower than `heapq`'s, written in C: there `cur` is
-a heapq heap of the entries themselves, as before (`KEYED` below), and the arrays stay
-empty.  Both pop in the one (time, seq) order (tests/test_engine.py, and the compiled
-build's bytes against the pure path's, tests/test_compiled_build.py).
+In the compiled build (`KEYED` below) no entry is a tuple: an entry is numbers in flat
+arrays (its time as a double, exact for any time a run reaches, its sequence number, its
+kind and module) and its two arguments in two lists, side by side in a `Block`.  Each
+later bucket is a Block its entries are appended to; the heap is a Block of its own
+(`slots`: an entry's kind, module and arguments, at a slot kept until it is popped) and
+three arrays (`hk`, `hs`: each heap entry's time and sequence number, so that a sift
+compares numbers in one block of memory; `hx`: its slot).  An entry costs 40 bytes
+instead of a tuple of six and the float and integers it points to (about 190 bytes), and
+a big robot queues two entries a module at the negotiation's first wave, most of them in
+later buckets (docs/performance.md); the compiled build reads the arrays as C arrays
+(engine.pxd).  A time that is not a float (a scenario's integer time) is kept as given,
+beside (`exact`), so that the entry pops with it as the pure path's does.  On the
+pure-Python path the arrays' sifts, written out in Python, would be slower than
+`heapq`'s, written in C: there `cur` is a heapq heap of (time, seq, kind, module, a, b)
+tuples and each later bucket a list of them, as before.  Both pop in the one (time, seq)
+order (tests/test_engine.py, and the compiled build's bytes against the pure path's,
+tests/test_compiled_build.py).
+
+The world's loop takes an entry by `next_due(until)`, which leaves its parts in `now`,
+`kind`, `mod`, `a` and `b` (no tuple made); `pop()` and `first()` give the entry as a
+tuple, for tests and tools.
 """
 
 from array import array
@@ -36,65 +47,161 @@ from typing import Any
 # (time, sequence number, kind, module number, and two arguments of the kind's own)
 Entry = tuple[float, int, int, int, Any, Any]
 
-# Whether the heap keeps its keys in the arrays (the compiled build: this module is an
-# extension module) or is a heapq heap of the entries (pure Python).
+# Whether the queue keeps its entries in arrays (the compiled build: this module is an
+# extension module) or as tuples, in a heapq heap and lists (pure Python).
 KEYED = not __file__.endswith(".py")
+
+
+def _zeros(code: str, n: int) -> Any:
+    return array(code, bytes(array(code).itemsize * n))
+
+
+class Block:
+    """Entries side by side: times, sequence numbers, kinds and modules in arrays, the
+    arguments in two lists; `n` of them, room for `len(a)`, grown by doubling (KEYED)."""
+
+    __slots__ = ("tk", "sq", "kd", "mi", "a", "b", "n", "_tk", "_sq", "_kd", "_mi")
+
+    def __init__(self, room: int) -> None:
+        self.tk = _zeros("d", room)
+        self.sq = _zeros("q", room)
+        self.kd = _zeros("i", room)
+        self.mi = _zeros("i", room)
+        self.a: list[Any] = [None] * room
+        self.b: list[Any] = [None] * room
+        self.n = 0
+        self._views()
+
+    def _views(self) -> None:
+        # The arrays as they are written and read: the arrays themselves here; in the
+        # compiled build, C views of them (let go while they grow: an array with a view
+        # held on it cannot be resized).
+        self._tk: Any = self.tk
+        self._sq: Any = self.sq
+        self._kd: Any = self.kd
+        self._mi: Any = self.mi
+
+    def add(self, t: float, s: int, kind: int, i: int, a: Any, b: Any) -> None:
+        n = self.n
+        if n == len(self.a):
+            self.grow()
+        self._tk[n] = t
+        self._sq[n] = s
+        self._kd[n] = kind
+        self._mi[n] = i
+        self.a[n] = a
+        self.b[n] = b
+        self.n = n + 1
+
+    def grow(self) -> None:
+        """Double the room."""
+        m = len(self.a)
+        self._tk = None
+        self._sq = None
+        self._kd = None
+        self._mi = None
+        self.tk.frombytes(bytes(8 * m))
+        self.sq.frombytes(bytes(8 * m))
+        self.kd.frombytes(bytes(4 * m))
+        self.mi.frombytes(bytes(4 * m))
+        self.a.extend([None] * m)
+        self.b.extend([None] * m)
+        self._views()
 
 
 class Engine:
     __slots__ = (
         "cur",
-        "tk",
-        "sq",
+        "hk",
+        "hs",
+        "hx",
         "n",
-        "_tk",
-        "_sq",
+        "_hk",
+        "_hs",
+        "_hx",
+        "slots",
+        "free",
+        "nfree",
+        "_free",
+        "exact",
         "far",
         "later",
         "bucket",
         "inv",
         "seq",
         "now",
+        "kind",
+        "mod",
+        "a",
+        "b",
+        "last",
     )
 
     def __init__(self, width: float = 0.0125) -> None:
         room = 16 if KEYED else 0
-        # The heap: entries of buckets up to `bucket` (KEYED: and None in the room beyond n)
-        self.cur: list[Any] = [None] * room
-        self.tk = array("d", bytes(8 * room))  # cur[k]'s time (KEYED)
-        self.sq = array("q", bytes(8 * room))  # cur[k]'s sequence number (KEYED)
-        self.n = 0  # entries in the heap
-        # The arrays as the sifts read them: the arrays themselves here; in the compiled
-        # build, C views of them (released while they grow: an array with a view held on
-        # it cannot be resized).
-        self._tk: Any = self.tk
-        self._sq: Any = self.sq
-        # bucket number -> its entries (a list, unsorted), for buckets > bucket
-        self.far: dict[int, list[Entry]] = {}
+        # pure Python: the heap of the entries of buckets up to `bucket` (heapq)
+        self.cur: list[Entry] = []
+        # KEYED: that heap as arrays: time, sequence number and slot of its entries
+        self.hk = _zeros("d", room)
+        self.hs = _zeros("q", room)
+        self.hx = _zeros("i", room)
+        self.n = 0  # entries in the heap (KEYED)
+        self.slots = Block(room)  # the heap entries' kinds, modules and arguments
+        self.free = _zeros("i", room)  # slots free below slots.n (a stack)
+        self.nfree = 0
+        self._heap_views()
+        self.exact: dict[int, Any] = {}  # sequence number -> its time, if not a float
+        # bucket number -> its entries (unsorted: a Block, or a list in pure Python), for
+        # buckets > bucket
+        self.far: dict[int, Any] = {}
         self.later: list[int] = []  # a heap of the bucket numbers in `far`
         self.bucket = 0  # the current bucket
         self.inv = 1.0 / width
         self.seq = 0
-        self.now = 0.0
+        self.now: Any = 0.0
+        # the entry next_due took: its kind, module, arguments and sequence number
+        self.kind = 0
+        self.mod = 0
+        self.a: Any = None
+        self.b: Any = None
+        self.last = 0
+
+    def _heap_views(self) -> None:
+        # (as Block._views)
+        self._hk: Any = self.hk
+        self._hs: Any = self.hs
+        self._hx: Any = self.hx
+        self._free: Any = self.free
 
     def at(self, t: float, kind: int, i: int, a: Any = None, b: Any = None) -> None:
         """Schedule event `kind` for module `i` at absolute time t."""
         # The world's one way into the queue, and its hot loop's: kept in one piece.
         self.seq += 1
-        entry = (t, self.seq, kind, i, a, b)
-        k = int(t * self.inv)
-        if k <= self.bucket:
-            if KEYED:
-                self._push(entry, t, self.seq)
-            else:
+        tt = t  # (a C double in the compiled build, t itself here)
+        k = int(tt * self.inv)
+        if not KEYED:
+            entry = (t, self.seq, kind, i, a, b)
+            if k <= self.bucket:
                 heappush(self.cur, entry)
+                return
+            waiting = self.far.get(k)
+            if waiting is None:
+                self.far[k] = [entry]
+                heappush(self.later, k)
+            else:
+                waiting.append(entry)
             return
-        waiting = self.far.get(k)
-        if waiting is None:
-            self.far[k] = [entry]
+        if type(t) is not float:
+            self.exact[self.seq] = t
+        if k <= self.bucket:
+            self._push(tt, self.seq, self._slot(kind, i, a, b))
+            return
+        block = self.far.get(k)
+        if block is None:
+            block = Block(16)
+            self.far[k] = block
             heappush(self.later, k)
-        else:
-            waiting.append(entry)
+        block.add(tt, self.seq, kind, i, a, b)
 
     def refill(self) -> bool:
         """Move the next bucket's entries into the heap (the loop calls it when the heap is
@@ -110,129 +217,177 @@ class Engine:
             heapify(cur)
             return True
         base = self.n
-        m = base + len(entries)
-        while len(self.cur) < m:
+        m = base + entries.n
+        while len(self.hx) < m:
             self._grow()
-        cur, tk, sq = self.cur, self._tk, self._sq
+        hk, hs, hx = self._hk, self._hs, self._hx
+        tk, sq, kd, mi = entries._tk, entries._sq, entries._kd, entries._mi
+        ea, eb = entries.a, entries.b
         for j in range(base, m):
-            e = entries[j - base]
-            cur[j] = e
-            tk[j] = e[0]
-            sq[j] = e[1]
+            e = j - base
+            hk[j] = tk[e]
+            hs[j] = sq[e]
+            hx[j] = self._slot(kd[e], mi[e], ea[e], eb[e])
         self.n = m
         for j in range(m // 2 - 1, -1, -1):  # heapify: sift every parent down, last first
             self._down(j)
         return True
 
     def __len__(self) -> int:
-        return (self.n if KEYED else len(self.cur)) + sum(len(v) for v in self.far.values())
+        if not KEYED:
+            return len(self.cur) + sum(len(v) for v in self.far.values())
+        return self.n + sum(v.n for v in self.far.values())
 
     def first(self) -> Entry | None:
         """The earliest entry, or None (the queue is left as it is, but for a refill)."""
         if not self._ready():
             return None
-        return self.cur[0]
+        if not KEYED:
+            return self.cur[0]
+        x, s = self._hx[0], self._hs[0]
+        slots = self.slots
+        t = self.exact.get(s, self._hk[0])
+        return (t, s, slots._kd[x], slots._mi[x], slots.a[x], slots.b[x])
 
     def due(self, until: float) -> bool:
         """Whether an entry is queued for `until` or earlier."""
         if not self._ready():
             return False
-        return (self._tk[0] if KEYED else self.cur[0][0]) <= until
+        return (self._hk[0] if KEYED else self.cur[0][0]) <= until
 
     def pop(self) -> Entry | None:
-        """Take the earliest entry out, or None."""
-        if not self._ready():
+        """Take the earliest entry out, or None (`now` is left as it is)."""
+        now = self.now
+        if not self.next_due(float("inf")):
             return None
-        return self._take() if KEYED else heappop(self.cur)
+        t, self.now = self.now, now
+        return (t, self.last, self.kind, self.mod, self.a, self.b)
 
-    def pop_due(self, until: float) -> Entry | None:
-        """Take the earliest entry out if it is for `until` or earlier, else None: the
-        world's loop, once an event."""
+    def next_due(self, until: float) -> bool:
+        """Take the earliest entry out if it is for `until` or earlier: its time is then
+        `now`, its kind, module and arguments `kind`, `mod`, `a` and `b` (the world's loop,
+        once an event).  False, and nothing changed, if none is due."""
         if not self._ready():
-            return None
-        if KEYED:
-            if self._tk[0] > until:
-                return None
-            return self._take()
-        if self.cur[0][0] > until:
-            return None
-        return heappop(self.cur)
+            return False
+        if not KEYED:
+            entry = self.cur[0]
+            if entry[0] > until:
+                return False
+            heappop(self.cur)
+            self.now, self.last, self.kind, self.mod, self.a, self.b = entry
+            return True
+        if self._hk[0] > until:
+            return False
+        self._take()
+        return True
 
     def _ready(self) -> bool:
         """Whether the heap holds an entry, after a refill if it was empty."""
         return (self.n > 0 if KEYED else len(self.cur) > 0) or self.refill()
 
-    # -- the heap (cur, tk, sq) --------------------------------------------------------
-    def _take(self) -> Entry:
-        """Remove and return the root (the heap is not empty)."""
-        cur, tk, sq = self.cur, self._tk, self._sq
-        root = cur[0]
+    # -- the heap (hk, hs, hx) and its slots (KEYED) ----------------------------------
+    def _slot(self, kind: int, i: int, a: Any, b: Any) -> int:
+        """A slot holding an entry's kind, module and arguments."""
+        slots = self.slots
+        if self.nfree:
+            self.nfree -= 1
+            x = self._free[self.nfree]
+            slots._kd[x] = kind
+            slots._mi[x] = i
+            slots.a[x] = a
+            slots.b[x] = b
+            return x
+        x = slots.n
+        slots.add(0.0, 0, kind, i, a, b)
+        if len(self.free) < slots.n:  # room to free every slot
+            self._free = None
+            self.free.frombytes(bytes(4 * len(self.free)))
+            self._free = self.free
+        return x
+
+    def _take(self) -> None:
+        """Remove the root (the heap is not empty): its parts into now, kind, mod, a, b."""
+        hk, hs, hx = self._hk, self._hs, self._hx
+        x = hx[0]
+        s = hs[0]
+        slots = self.slots
+        self.kind = slots._kd[x]
+        self.mod = slots._mi[x]
+        self.a = slots.a[x]
+        self.b = slots.b[x]
+        slots.a[x] = None
+        slots.b[x] = None
+        self._free[self.nfree] = x
+        self.nfree += 1
+        self.last = s
+        if self.exact and s in self.exact:
+            self.now = self.exact.pop(s)
+        else:
+            self.now = hk[0]
         n = self.n - 1
         self.n = n
         if n:
-            cur[0] = cur[n]
-            tk[0] = tk[n]
-            sq[0] = sq[n]
-            cur[n] = None
+            hk[0] = hk[n]
+            hs[0] = hs[n]
+            hx[0] = hx[n]
             self._down(0)
-        else:
-            cur[0] = None
-        return root
 
-    def _push(self, entry: Entry, t: float, s: int) -> None:
-        """Add an entry of time t and sequence number s: sift it up from the end."""
-        if self.n == len(self.cur):
+    def _push(self, t: float, s: int, x: int) -> None:
+        """Add slot x's entry, of time t and sequence number s: sift it up from the end."""
+        if self.n == len(self.hx):
             self._grow()
-        cur, tk, sq = self.cur, self._tk, self._sq
+        hk, hs, hx = self._hk, self._hs, self._hx
         pos = self.n
         self.n = pos + 1
         while pos > 0:
             parent = (pos - 1) >> 1
-            pt = tk[parent]
-            if pt < t or (pt == t and sq[parent] < s):
+            pt = hk[parent]
+            if pt < t or (pt == t and hs[parent] < s):
                 break
-            cur[pos] = cur[parent]
-            tk[pos] = pt
-            sq[pos] = sq[parent]
+            hk[pos] = pt
+            hs[pos] = hs[parent]
+            hx[pos] = hx[parent]
             pos = parent
-        cur[pos] = entry
-        tk[pos] = t
-        sq[pos] = s
+        hk[pos] = t
+        hs[pos] = s
+        hx[pos] = x
 
     def _down(self, pos: int) -> None:
         """Sift the entry at pos down to where its children are both later."""
-        cur, tk, sq = self.cur, self._tk, self._sq
+        hk, hs, hx = self._hk, self._hs, self._hx
         n = self.n
-        entry = cur[pos]
-        t = tk[pos]
-        s = sq[pos]
+        t = hk[pos]
+        s = hs[pos]
+        x = hx[pos]
         child = 2 * pos + 1
         while child < n:
             right = child + 1
             if right < n:
-                rt = tk[right]
-                lt = tk[child]
-                if rt < lt or (rt == lt and sq[right] < sq[child]):
+                rt = hk[right]
+                lt = hk[child]
+                if rt < lt or (rt == lt and hs[right] < hs[child]):
                     child = right
-            ct = tk[child]
-            if t < ct or (t == ct and s < sq[child]):
+            ct = hk[child]
+            if t < ct or (t == ct and s < hs[child]):
                 break
-            cur[pos] = cur[child]
-            tk[pos] = ct
-            sq[pos] = sq[child]
+            hk[pos] = ct
+            hs[pos] = hs[child]
+            hx[pos] = hx[child]
             pos = child
             child = 2 * pos + 1
-        cur[pos] = entry
-        tk[pos] = t
-        sq[pos] = s
+        hk[pos] = t
+        hs[pos] = s
+        hx[pos] = x
 
     def _grow(self) -> None:
         """Double the heap's room."""
-        m = len(self.cur)
-        self._tk = None  # (compiled: let go of the views, so that the arrays may grow)
-        self._sq = None
-        self.cur.extend([None] * m)
-        self.tk.frombytes(bytes(8 * m))
-        self.sq.frombytes(bytes(8 * m))
-        self._tk = self.tk
-        self._sq = self.sq
+        m = len(self.hx)
+        self._hk = None
+        self._hs = None
+        self._hx = None
+        self.hk.frombytes(bytes(8 * m))
+        self.hs.frombytes(bytes(8 * m))
+        self.hx.frombytes(bytes(4 * m))
+        self._hk = self.hk
+        self._hs = self.hs
+        self._hx = self.hx

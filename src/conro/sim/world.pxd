@@ -79,7 +79,7 @@ cdef class World:
                    j=cython.long, peer="long long[:]")
     cpdef _pulse(self, long i, t, long mask, sigs)
 
-@cython.locals(eng=Engine, ci=Controller, cj=Controller, entry=tuple, ctl=list, alive=bytearray,
+@cython.locals(eng=Engine, ci=Controller, cj=Controller, ctl=list, alive=bytearray,
                pulsed=bytearray, fold=bint, n=cython.long,
                npulse=cython.long, kind=cython.long, i=cython.long, c=cython.long,
                q=cython.long, j=cython.long, base=cython.long, mask=cython.long,

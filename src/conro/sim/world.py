@@ -583,12 +583,12 @@ def _loop(world: World, until: float) -> int:
     fold = world.fold
     n = 0
     npulse = 0
-    while True:
-        entry = eng.pop_due(until)
-        if entry is None:
-            break
-        t, _, kind, i, a, b = entry
-        eng.now = t
+    while eng.next_due(until):
+        t = eng.now
+        kind = eng.kind
+        i = eng.mod
+        a = eng.a
+        b = eng.b
         n += 1
         if kind == EV_TIMER:
             if not alive[i]:
