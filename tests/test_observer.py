@@ -41,3 +41,20 @@ def test_topology_notes_share_one_tuple_per_pair_of_masks():
     obs.note(0.1, 1, "topology", (0, 9))
     (_, _, _, a), (_, _, _, b) = obs.records
     assert a == (0, 9) and a is b
+
+
+def test_behaviour_notes_of_one_text_share_one_tuple_and_equal_ones_that_print_apart_do_not():
+    obs = Observer()
+    details = [(1, 0.5, 0.0), (1, 0.5, 0.0), (1, 0.5, -0.0), (True, 0.5, 0.0), (1, 0.5, 0)]
+    for i, d in enumerate(details):
+        obs.note(0.1 * i, i, "behaviour", d)
+    got = [r[3] for r in obs.records]
+    assert [repr(d) for d in got] == [repr(d) for d in details]  # each prints as noted
+    assert got[0] is got[1] and len({id(d) for d in got}) == 4
+    # nbytes counts a shared detail once: the second record adds only its columns' share
+    one = Observer()
+    one.note(0.0, 0, "behaviour", (1, 0.5, 0.0))
+    two = Observer()
+    two.note(0.0, 0, "behaviour", (1, 0.5, 0.0))
+    two.note(0.1, 1, "behaviour", (1, 0.5, 0.0))
+    assert two.nbytes() - one.nbytes() < 64

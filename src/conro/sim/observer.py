@@ -29,6 +29,10 @@ _CONNECTOR_NOTES = ("absent", "suspect", "bad_frame", "frame_lost")
 # a topology note's (old mask, new mask), one tuple for each of the 256 pairs
 _MASK_PAIRS = tuple((old, new) for old in range(16) for new in range(16))
 _BATCH = 1024  # records that wait in lists before they move to the arrays
+# A behaviour note's (index, phase, wait): a module each, and few distinct ones in a robot
+# (the gait's phases): each kept once, by its text (1, 1.0 and True, or 0.0 and -0.0, are
+# equal but print apart), up to this many.
+_SHARED_MAX = 4096
 
 
 class Observer:
@@ -55,6 +59,7 @@ class Observer:
         self._new_what: list[int] = []
         self._kinds: list[str] = []
         self._code: dict[str, int] = {}
+        self._shared: dict[str, Any] = {}  # behaviour details kept, by their text
         self.last: dict[str, float] = {}
         self.counts: dict[str, int] = {}
         # by module number: the time its behaviour starts and the behaviour's index (-1:
@@ -73,6 +78,11 @@ class Observer:
     def note(self, t: float, i: int, what: str, detail: Any) -> None:
         if what == "behaviour":
             self._started(i, t + detail[2], detail[0])
+            shared = self._shared.get(repr(detail))
+            if shared is not None:
+                detail = shared  # one fewer tuple and float pair kept (about 125 bytes)
+            elif len(self._shared) < _SHARED_MAX:
+                self._shared[repr(detail)] = detail
         elif what == "retry":
             self.retried[detail[1]] = self.retried.get(detail[1], 0) + 1
         elif what == "topology":
@@ -160,18 +170,22 @@ class Observer:
         return len(self._detail)
 
     def nbytes(self) -> int:
-        """Bytes the records and start times hold: their columns, and each record's detail
-        that is its own (not a shared small int, None or a shared mask pair)."""
+        """Bytes the records and start times hold: their columns, and each detail that is
+        the records' own (not a shared small int, None or mask pair), once however many
+        records share it."""
         self._settle()
         cols = (self._t, self._i, self._what, self._detail, self._start_t, self._start_b)
-        shared = {id(x) for x in _MASK_PAIRS}
-        own = (d for d in self._detail if d is not None and id(d) not in shared)
-        return sum(map(sys.getsizeof, cols)) + sum(
-            sys.getsizeof(d) + sum(sys.getsizeof(v) for v in d if type(v) is float)
-            if type(d) is tuple
-            else sys.getsizeof(d)
-            for d in own
-        )
+        seen = {id(x) for x in _MASK_PAIRS}
+        seen.add(id(None))
+        total = sum(map(sys.getsizeof, cols))
+        for d in self._detail:
+            if id(d) in seen:
+                continue
+            seen.add(id(d))
+            total += sys.getsizeof(d)
+            if type(d) is tuple:
+                total += sum(sys.getsizeof(v) for v in d if type(v) is float)
+        return total
 
     def started(self, i: int) -> tuple[float | None, int | None]:
         """(the time module i's latest behaviour starts, that behaviour's index), or (None,
