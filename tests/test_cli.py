@@ -185,3 +185,32 @@ def test_a_text_written_in_pieces_is_whole_or_not_there(tmp_path):
     stream_atomic(path, pieces(fail=False))
     assert path.read_text() == "".join(f"{k}\n" * 60 for k in range(10_000))
     assert [p.name for p in tmp_path.iterdir()] == ["x.txt"]
+
+
+def test_without_a_trace_the_summary_shows_the_same_plan_lines(tmp_path, capsys):
+    # Without --trace the run keeps only the records the summary reads (cli/run.py): its
+    # plan lines are those of a run that keeps every record.
+    from pathlib import Path
+
+    scenario = str(Path(__file__).resolve().parent.parent / "scenarios" / "snake-to-t.yaml")
+    outs = []
+    for extra in ([], ["--trace", str(tmp_path / "t.jsonl")]):
+        assert main(["run", scenario, "--out", str(tmp_path / "r.json"), *extra]) == 0
+        outs.append([ln for ln in capsys.readouterr().out.splitlines() if "plan:" in ln])
+    assert outs[0] and outs[0] == outs[1]
+
+
+def test_run_scenario_keeps_the_notes_asked_for():
+    from conro.scenario import run_scenario
+
+    spec = {
+        "name": "k",
+        "robot": "snake:3",
+        "until": 4.0,
+        "events": [{"at": 1.0, "task": {"module": "m1", "name": "move"}}],
+    }
+    def modules_notes(result):  # (the world's own records, module -1, are all kept)
+        return {r[2] for r in result.world.obs.records if r[1] >= 0}
+
+    assert {"topology", "behaviour"} <= modules_notes(run_scenario(spec))
+    assert modules_notes(run_scenario(spec, keep=("topology",))) == {"topology"}

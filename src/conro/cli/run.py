@@ -106,9 +106,14 @@ def run(args: argparse.Namespace) -> int:
     console = Console()
     with progress_bar(console, "physics" if args.physics or args.video else "simulating") as bar:
         try:
+            traced = args.trace is not None or args.report is not None
             result = run_scenario(
                 loaded,
-                trace=args.trace is not None or args.report is not None,
+                trace=traced,
+                # without a trace, the records the summary reads (a big robot's others
+                # would be a behaviour and a topology record or two a module: 6 MB at
+                # 100,000 modules)
+                keep=None if traced else PLAN_RECORDS,
                 progress=bar,
                 physics=True if args.physics else None,
                 video=args.video,

@@ -2,7 +2,9 @@
 # file is the source and runs as it is on CPython and MicroPython; this only makes the
 # controller an extension type whose attributes are C fields, and lets it call its prober
 # and its own methods directly.  The prober, the link and the negotiation are typed (tests
-# give the layers around them stand-ins); numbers stay Python objects.
+# give the layers around them stand-ins).  Its numbers are narrow C fields after the
+# objects (144 bytes instead of 168 a module): the joints' steps (clamp_step's ints), the
+# frame counts (32 bits: over four billion frames a module), whether it is posed.
 
 from conro.core.params cimport LinkParams
 from conro.core.rng cimport Rng
@@ -15,18 +17,19 @@ cdef class Controller:
     cdef public Rng rng
     cdef public Link link
     cdef public Prober prober
-    cdef public object pitch
-    cdef public object yaw
-    cdef public object sent
-    cdef public object received
-    cdef public object bad_frames
     cdef public Negotiation neg
     cdef public object rules
     cdef public object runner
     cdef public object plan
     cdef public object pending
-    cdef public object posed
     cdef public object _out
+    # (the numbers after the objects, narrower: joint steps, frame counts and a flag)
+    cdef public int pitch
+    cdef public int yaw
+    cdef public unsigned int sent
+    cdef public unsigned int received
+    cdef public unsigned int bad_frames
+    cdef public bint posed
 
     cpdef start(self, now)
     cpdef on_tick(self, now)

@@ -1,6 +1,7 @@
 # Cython declarations for probing.py (the optional compiled build, setup.py).  The .py
 # file is the source and runs as it is on CPython and MicroPython; these only give the
-# compiled module C types.  Connector masks and small counters are C longs; the silence
+# compiled module C types.  Connector masks are C chars (four bits, or -1 for none) and
+# small counters C ints (ticks stops at the settling count; illegal counts events); the silence
 # limit and margins are C doubles (the same IEEE doubles as Python's floats); counts that
 # could grow without bound (lost) and the times handed in stay Python objects (but the
 # `now` of tick and of pulse, C doubles that are only compared and stored as doubles).
@@ -13,27 +14,28 @@ cimport cython
 from conro.core.params cimport LinkParams
 
 cdef class Prober:
+    # (objects, then doubles, then the narrower numbers: no padding between them)
     cdef public LinkParams p
-    cdef public long topo
-    cdef public long suspect
-    cdef double last_ev[8]
-    cdef public double limit
     cdef public object prior
     cdef public object misses
     cdef public object lost
+    cdef public tuple sigs
+    cdef public object _cache
+    cdef double last_ev[8]
+    cdef public double limit
     cdef public double since
     cdef public double lossy_gap
     cdef public double fresh
     cdef public double any_comm
-    cdef public tuple sigs
+    cdef public int ticks
+    cdef public int illegal
     cdef unsigned short heard[4]
-    cdef public long swapped
-    cdef public long ticks
-    cdef public long alert
-    cdef public long illegal
-    cdef public long _ping
-    cdef public long _cache_mask
-    cdef public object _cache
+    cdef public signed char topo
+    cdef public signed char suspect
+    cdef public signed char swapped
+    cdef public signed char alert
+    cdef public signed char _ping
+    cdef public signed char _cache_mask
 
     @cython.locals(gap=cython.double)
     cpdef pulse(self, double now, long c, sig)

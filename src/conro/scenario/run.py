@@ -156,11 +156,13 @@ def _expectations(world: World, loaded: Loaded, checks: list[dict[str, Any]]) ->
         world.schedule(ex.at, "call", look)
 
 
-def _world(loaded: Loaded, trace: bool, physics: "ModuleModel | None") -> World:
+def _world(
+    loaded: Loaded, trace: bool, physics: "ModuleModel | None", keep: tuple[str, ...]
+) -> World:
     robot = loaded.take_robot()
     kw: dict[str, Any] = dict(
         seed=loaded.model.seed,
-        observer=Observer(frames=trace, notes=None if trace else _KEPT),
+        observer=Observer(frames=trace, notes=None if trace else keep),
         rules=loaded.rules,
     )
     with gc_paused():  # a tuple a link: the collector would rescan the loaded robot
@@ -195,6 +197,7 @@ def run_scenario(
     setup: Callable[[World], None] | None = None,
     stills: Iterable[float] = (),
     speed: float = 1.0,
+    keep: Iterable[str] | None = None,
 ) -> Result:
     """Run a scenario (a path, a YAML string, a dict, or what load_scenario returned);
     returns its Result.
@@ -207,6 +210,8 @@ def run_scenario(
     setup: called as setup(world) before the run, to schedule more (world.schedule).
     stills: simulated times whose video frames are kept in result.stills (arrays).
     speed: simulated seconds per second of video (1: real time; the caption says so).
+    keep: the kinds of notes the observer keeps without a trace (default: those a reader
+    of the result looks up, _KEPT below); a trace keeps every one.
     """
     loaded = source if isinstance(source, Loaded) else load_scenario(source)
     if physics is False:  # the simulator, whatever the file says
@@ -225,7 +230,7 @@ def run_scenario(
         from ..physics.gl import prefer_headless_gl
 
         prefer_headless_gl()
-    world = _world(loaded, trace, physics)
+    world = _world(loaded, trace, physics, _KEPT if keep is None else tuple(keep))
     log = EpochLog(world, loaded.rules)
     recorder: Recorder | None = None
     if video is not None:
