@@ -209,6 +209,7 @@ def test_run_scenario_keeps_the_notes_asked_for():
         "until": 4.0,
         "events": [{"at": 1.0, "task": {"module": "m1", "name": "move"}}],
     }
+
     def modules_notes(result):  # (the world's own records, module -1, are all kept)
         return {r[2] for r in result.world.obs.records if r[1] >= 0}
 
