@@ -130,8 +130,20 @@ def test_the_fast_path_of_parse_link_agrees_with_its_checks(m1, c1, m2, c2):
     text = f"{m1}.{c1}-{m2}.{c2}"
     fast, checked = _outcome(text), _outcome(_Text(text))
     assert fast == checked
-    if not isinstance(fast, str):  # a Link: its names are the interned strings
-        assert fast[0] is sys.intern(fast[0]) and fast[2] is sys.intern(fast[2])
+
+
+def test_a_configurations_links_hold_its_module_names_and_intern_none():
+    # A big robot's links share their ends' names with its module list (one string a
+    # module, not three), without the interpreter's table of interned strings, which
+    # never shrinks (model/configuration.py).
+    from conro.model import Configuration
+
+    names = ["".join(("m", str(k))) for k in (7001, 7002, 7003)]  # made, not literals
+    cfg = Configuration(names, ["m7001.f-m7002.b", "m7002.l-m7003.b"])
+    for link in cfg.iter_links():
+        assert all(any(end is n for n in names) for end in (link[0], link[2]))
+        # (interning a copy gives the name itself back only if the name was interned)
+        assert not any(sys.intern("".join(list(end))) is end for end in (link[0], link[2]))
 
 
 def test_a_folded_module_holds_no_cached_tick_actions():

@@ -1,11 +1,13 @@
 # Cython declarations for negotiation.py (the optional compiled build, setup.py).  The .py
 # file is the source and runs as it is on CPython and MicroPython; this only makes the
 # negotiation an extension type, whose attributes are C fields (each a slot descriptor's
-# lookup on a Python class) and whose methods call one another directly.  Everything
-# stays a Python object: `ctl` (tests drive it with a stand-in for the controller), the
-# keys, the counts and the times, but for the lead and the time reference: C doubles (a
-# float object of its own each, per module, otherwise; they are only ever floats), and
-# what is known of the neighbours: four C bytes (a bytearray of its own otherwise).
+# lookup on a Python class) and whose methods call one another directly.  Python objects:
+# `ctl` (tests drive it with a stand-in for the controller), the task, the keys and
+# epochs, the counts, the roles, the sync token.  C fields: the lead and the time
+# reference (doubles: a float object of its own each, per module, otherwise; they are
+# only ever floats), what is known of the neighbours (four C bytes: a bytearray of its own
+# otherwise), and the numbers that fit the frames' fields (168 bytes a module instead of
+# 240: total, depth, axial, masks, flags, gait, state, parent).
 
 cdef class Negotiation:
     cdef public object ctl
@@ -13,26 +15,29 @@ cdef class Negotiation:
     cdef public object key
     cdef public object max_epoch
     cdef public object max_gen
-    cdef public object parent
-    cdef public object waiting
-    cdef public object sent
-    cdef public object children
-    cdef public object mask
-    cdef unsigned char remote[4]
     cdef public object acc
-    cdef public object flags
     cdef public object found
-    cdef public object state
-    cdef public object root
-    cdef public object total
-    cdef public object depth
-    cdef public object gait
     cdef public object role
-    cdef public object axial
-    cdef public double lead
-    cdef public double ref
     cdef public object sync_token
     cdef public object heard
+    cdef public double lead
+    cdef public double ref
+    # (the narrow numbers last, as the frames carry them: START's total and depth as
+    # 32-bit unsigned, its axial offset signed; connector masks, the ECHO's flags, the
+    # gait and the state a byte each, the parent connector -1 to 3)
+    cdef public unsigned int total
+    cdef public unsigned int depth
+    cdef public int axial
+    cdef public bint root
+    cdef unsigned char remote[4]
+    cdef public signed char parent
+    cdef public unsigned char waiting
+    cdef public unsigned char sent
+    cdef public unsigned char children
+    cdef public unsigned char mask
+    cdef public unsigned char flags
+    cdef public unsigned char gait
+    cdef public unsigned char state
 
     cpdef give(self, now, task, priority, out)
     cpdef initiate(self, now, task, priority, out, gen=*)

@@ -48,16 +48,24 @@ class Configuration:
         self._slots = slots
         self._nlinks = 0
         self._cache: dict[str, Any] = {}
+        # Each name once: a link parsed from its text gets its ends' names from the module
+        # list, instead of two strings of its own.  (Not sys.intern: the interpreter's
+        # table of interned strings never shrinks, 38 bytes a module of a big robot.)
+        canon: dict[str, str] = {}
         with gc_paused():
             for name in modules:
                 check_module_name(name)
-                name = sys.intern(name)  # the links' ends are too (links.py)
                 if name in slots:
                     raise ConfigurationError(f"duplicate module name {name!r}")
                 slots[name] = [None, None, None, None]
+                canon[name] = name
             attach = self._attach
             for item in links:
-                attach(item if type(item) is Link else parse_link(item), item)
+                link = item if type(item) is Link else parse_link(item)
+                male, female = canon.get(link[0]), canon.get(link[2])
+                if male is not None and female is not None:
+                    link = Link._trusted(male, link[1], female)
+                attach(link, item)
 
     @classmethod
     def _wrap(cls, slots: dict[str, Slot], nlinks: int) -> "Configuration":

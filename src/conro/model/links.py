@@ -7,7 +7,6 @@ canonical text is written male end first: "m1.f-m2.b".
 """
 
 import re
-import sys
 from typing import NamedTuple
 
 from conro.core.ports import NAMES
@@ -94,9 +93,6 @@ def _split_end(text: str, end: str) -> tuple[str, str]:
             "e.g. 'm1.f-m2.b'"
         )
     module, connector = end.split(".")
-    # interned, so that the links of a big robot share their ends' names with its module
-    # list instead of each holding copies (two strings a link)
-    module = sys.intern(module)
     if not is_module_name(module):
         raise ConfigurationError(f"link {text!r} has an invalid module name {module!r}")
     if connector not in LETTERS:
@@ -121,7 +117,7 @@ def parse_link(text: object) -> Link:
         if m is not None:
             male, c, female = m.groups()
             if male != female:
-                return Link._trusted(sys.intern(male), c, sys.intern(female))
+                return Link._trusted(male, c, female)
     if isinstance(text, Link):
         return text
     if not isinstance(text, str):

@@ -157,28 +157,36 @@ def _expectations(world: World, loaded: Loaded, checks: list[dict[str, Any]]) ->
 
 
 def _world(
-    loaded: Loaded, trace: bool, physics: "ModuleModel | None", keep: tuple[str, ...]
+    loaded: Loaded,
+    trace: bool,
+    physics: "ModuleModel | None",
+    keep: "tuple[str, ...] | None" = None,
 ) -> World:
     robot = loaded.take_robot()
+    notes = None if trace else (_KEPT if keep is None else keep)  # None: every kind
     kw: dict[str, Any] = dict(
         seed=loaded.model.seed,
-        observer=Observer(frames=trace, notes=None if trace else keep),
+        observer=Observer(frames=trace, notes=notes),
         rules=loaded.rules,
     )
     with gc_paused():  # a tuple a link: the collector would rescan the loaded robot
         links = [link_ports(link) for link in robot.iter_links()]
+    modules = robot.modules
+    # Let the Configuration go before the world is built (about 180 bytes a module of a
+    # big robot): the world's objects then take the memory it leaves instead of more.
+    del robot
     if physics is None:
         from ..physics.model import ModuleModel
 
         # the simulator's geometry: the module's dimensions, loops closed as the planner does
         mm = loaded.physics if loaded.physics is not None else ModuleModel()
         body = KinematicBody(mm, ir=loaded.infrared, close=_close_loop)
-        return World(robot.modules, links, loaded.params, body=body, **kw)
+        return World(modules, links, loaded.params, body=body, **kw)
     from ..physics.world import PhysicsWorld
 
     extra = [value.module for _, _, kind, value in loaded.events if kind == "add"]
     return PhysicsWorld(
-        robot.modules,
+        modules,
         links,
         loaded.params,
         model=physics,
@@ -230,7 +238,7 @@ def run_scenario(
         from ..physics.gl import prefer_headless_gl
 
         prefer_headless_gl()
-    world = _world(loaded, trace, physics, _KEPT if keep is None else tuple(keep))
+    world = _world(loaded, trace, physics, None if keep is None else tuple(keep))
     log = EpochLog(world, loaded.rules)
     recorder: Recorder | None = None
     if video is not None:

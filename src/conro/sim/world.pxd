@@ -63,7 +63,7 @@ cdef class World:
     cdef public object body
     # C views of rate, peer, fnext, flast and fstep (World._views)
     cdef double[:] _rate
-    cdef long long[:] _peer
+    cdef int[:] _peer
     cdef double[:] _fnext
     cdef double[:] _flast
     cdef double[:] _fstep
@@ -76,7 +76,7 @@ cdef class World:
     @cython.locals(q=cython.long, kind=cython.long)
     cpdef _send(self, long i, t, long c, frame)
     @cython.locals(alive=bytearray, base=cython.long, c=cython.long, q=cython.long,
-                   j=cython.long, peer="long long[:]")
+                   j=cython.long, peer="int[:]")
     cpdef _pulse(self, long i, t, long mask, sigs)
 
 @cython.locals(eng=Engine, ci=Controller, cj=Controller, ctl=list, alive=bytearray,
@@ -84,19 +84,19 @@ cdef class World:
                npulse=cython.long, kind=cython.long, i=cython.long, c=cython.long,
                q=cython.long, j=cython.long, base=cython.long, mask=cython.long,
                op=cython.long, tt=cython.double, act=tuple, sigs=tuple, rate="double[:]",
-               peer="long long[:]")
+               peer="int[:]")
 cpdef long _loop(World world, until) except? -1
 
 @cython.locals(pr=Prober, alive=bytearray, folded=bytearray, pulsed=bytearray,
                live=cython.long, n=cython.long, c=cython.long, q=cython.long, k=cython.long,
-               peer="long long[:]")
+               peer="int[:]")
 cpdef bint _fold_tick(World world, long i, Controller ci, t, step) except -1
 
 @cython.locals(nxt=cython.double, step=cython.double, last=cython.double, n=cython.long)
 cdef double _advance(World world, long k, double t) except? -1.0
 
 @cython.locals(alive=bytearray, c=cython.long, q=cython.long, j=cython.long, cj=Controller,
-               peer="long long[:]")
+               peer="int[:]")
 cdef _spread(World world, long k, double last)
 
 cdef _unfold(World world, long k, double t)
@@ -104,8 +104,8 @@ cdef _unfold(World world, long k, double t)
 cdef _unfold_port(World world, long port, double t)
 
 @cython.locals(folded=bytearray, c=cython.long, q=cython.long, cj=Controller,
-               peer="long long[:]")
+               peer="int[:]")
 cdef _prepare(World world, long j, double t)
 
-@cython.locals(c=cython.long, q=cython.long, peer="long long[:]")
+@cython.locals(c=cython.long, q=cython.long, peer="int[:]")
 cdef _unfold_unpulsed(World world, long i, double t, long mask)

@@ -124,7 +124,7 @@ class World:
         self.index: dict[str, int] = {}
         self.ctl: list[Controller] = []
         self.rate = array("d")
-        self.peer = array("q")
+        self.peer = array("i")  # port -> port (i * 4 + c) or -1; 32 bits: 500 million modules
         self.out_level = bytearray()
         self.alive = bytearray()
         self.present = bytearray()
