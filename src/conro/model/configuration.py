@@ -11,7 +11,6 @@ mutated once a Configuration is built, so derived configurations share the untou
 ones (copy-on-write).
 """
 
-import sys
 from collections.abc import Iterable, Iterator, Mapping
 from typing import Any, NoReturn
 
