@@ -2,19 +2,17 @@
 # file is the source and runs as it is on CPython and MicroPython; this only makes the
 # negotiation an extension type, whose attributes are C fields (each a slot descriptor's
 # lookup on a Python class) and whose methods call one another directly.  Python objects:
-# `ctl` (tests drive it with a stand-in for the controller), the task, the keys and
-# epochs, the counts, the roles, the sync token.  C fields: the lead and the time
-# reference (doubles: a float object of its own each, per module, otherwise; they are
-# only ever floats), what is known of the neighbours (four C bytes: a bytearray of its own
-# otherwise), and the numbers that fit the frames' fields (168 bytes a module instead of
-# 240: total, depth, axial, masks, flags, gait, state, parent).
+# `ctl` (tests drive it with a stand-in for the controller), the task, the keys, the
+# counts, the roles, the sync token.  C fields: the lead and the time reference (doubles:
+# a float object of its own each, per module, otherwise; they are only ever floats), what
+# is known of the neighbours (four C bytes: a bytearray of its own otherwise), and the
+# numbers that fit the frames' fields: the newest epoch and generation heard, total,
+# depth, axial, masks, flags, gait, state, parent (160 bytes a module instead of 240).
 
 cdef class Negotiation:
     cdef public object ctl
     cdef public object task
     cdef public object key
-    cdef public object max_epoch
-    cdef public object max_gen
     cdef public object acc
     cdef public object found
     cdef public object role
@@ -22,9 +20,11 @@ cdef class Negotiation:
     cdef public object heard
     cdef public double lead
     cdef public double ref
-    # (the narrow numbers last, as the frames carry them: START's total and depth as
-    # 32-bit unsigned, its axial offset signed; connector masks, the ECHO's flags, the
+    # (the narrow numbers last, as the frames carry them: the key's epoch and generation,
+    # START's total and depth as 32-bit unsigned, its axial offset signed; connector masks, the ECHO's flags, the
     # gait and the state a byte each, the parent connector -1 to 3)
+    cdef public unsigned int max_epoch
+    cdef public unsigned int max_gen
     cdef public unsigned int total
     cdef public unsigned int depth
     cdef public int axial

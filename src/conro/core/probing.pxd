@@ -1,7 +1,8 @@
 # Cython declarations for probing.py (the optional compiled build, setup.py).  The .py
 # file is the source and runs as it is on CPython and MicroPython; these only give the
 # compiled module C types.  Connector masks are C chars (four bits, or -1 for none) and
-# small counters C ints (ticks stops at the settling count; illegal counts events); the silence
+# small counters C ints (ticks stops at the settling count; illegal counts events; prior
+# and misses are at most max_misses); the silence
 # limit and margins are C doubles (the same IEEE doubles as Python's floats); counts that
 # could grow without bound (lost) and the times handed in stay Python objects (but the
 # `now` of tick and of pulse, C doubles that are only compared and stored as doubles).
@@ -16,8 +17,6 @@ from conro.core.params cimport LinkParams
 cdef class Prober:
     # (objects, then doubles, then the narrower numbers: no padding between them)
     cdef public LinkParams p
-    cdef public object prior
-    cdef public object misses
     cdef public object lost
     cdef public tuple sigs
     cdef public object _cache
@@ -27,6 +26,8 @@ cdef class Prober:
     cdef public double lossy_gap
     cdef public double fresh
     cdef public double any_comm
+    cdef public int prior
+    cdef public int misses
     cdef public int ticks
     cdef public int illegal
     cdef unsigned short heard[4]

@@ -8,7 +8,7 @@ last of them started in step, and the frames its modules sent during the epoch. 
 observer has this global view; the controllers never do.
 """
 
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 from typing import Any, cast
 
 from ..core.negotiation import DONE
@@ -69,12 +69,14 @@ def describe(world: World, comp: Sequence[int], rules: RuleTable) -> dict[str, A
 class EpochLog:
     """Closes an epoch before every topology change and at the end of the run."""
 
-    def __init__(self, world: World, rules: RuleTable) -> None:
+    def __init__(self, world: World, rules: RuleTable, texts: Iterable[str] = ()) -> None:
+        """texts: the scenario's link texts, as its file spells them (_links shares them)."""
         self.world = world
         self.rules = rules
+        self.texts = texts if isinstance(texts, Sequence) else list(texts)
         self.epochs: list[dict[str, Any]] = []
         self.start = 0.0
-        self.sent_at_start = list(world.sent_by)
+        self.sent_at_start = world.sent_by[:]  # (a copy: an array, 4 bytes a module)
         world.before_change = self._close
 
     def _close(self, world: World, t: float, final: bool = False) -> None:
@@ -92,26 +94,45 @@ class EpochLog:
             {
                 "start": round(self.start, 6),
                 "end": round(t, 6),
-                "links": _links(world),
+                "links": _links(world, sorted(self.texts)),  # (sorted here: not kept)
                 "components": comps,
             }
         )
         self.start = t
-        self.sent_at_start = list(world.sent_by)
+        self.sent_at_start = world.sent_by[:]  # (a copy: an array, 4 bytes a module)
 
     def finish(self, t: float) -> list[dict[str, Any]]:
         self._close(self.world, t, final=True)
         return self.epochs
 
 
-def _links(world: World) -> list[str]:
-    """The links present now, as text written male end first, sorted."""
+def _links(world: World, known: Sequence[str] = ()) -> list[str]:
+    """The links present now, as text written male end first, sorted.  A text the
+    scenario's file spelled the same way (`known`: its link texts, sorted) is the file's
+    string itself: a big robot's result then holds no second copy of each (64 bytes a
+    link), nor ever all of them at once."""
     names, peer, present = world.names, world.peer, world.present
+    n = len(names)
+    # Module by module in name order, each one's male ends f, l, r: the texts' own sorted
+    # order (a name is followed by ".", which sorts before any other character of a name
+    # but a few punctuation marks: the check below sorts what such names leave unsorted).
+    order: Iterable[int] = range(n)
+    if any(names[j] > names[j + 1] for j in range(n - 1)):  # (modules added since)
+        order = sorted(order, key=names.__getitem__)
     out = []
-    for i, name in enumerate(names):
+    k, nk = 0, len(known)
+    for i in order:
         if present[i]:
-            for c in (1, 2, 3):  # male ends: each link once
+            name = names[i]
+            for c in (3, 1, 2):
                 q = peer[i * 4 + c]
                 if q >= 0:
-                    out.append(f"{name}.{NAMES[c]}-{names[q >> 2]}.b")
-    return sorted(out)
+                    text = f"{name}.{NAMES[c]}-{names[q >> 2]}.b"
+                    while k < nk and known[k] < text:
+                        k += 1
+                    if k < nk and known[k] == text:
+                        text = known[k]
+                    out.append(text)
+    if any(out[j] > out[j + 1] for j in range(len(out) - 1)):
+        out.sort()
+    return out

@@ -239,7 +239,8 @@ def run_scenario(
 
         prefer_headless_gl()
     world = _world(loaded, trace, physics, None if keep is None else tuple(keep))
-    log = EpochLog(world, loaded.rules)
+    robot = loaded.model.robot
+    log = EpochLog(world, loaded.rules, () if isinstance(robot, str) else robot.links)
     recorder: Recorder | None = None
     if video is not None:
         from ..physics.video import Recorder as VideoRecorder

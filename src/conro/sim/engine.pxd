@@ -15,6 +15,7 @@ cdef class Block:
     cdef public list a
     cdef public list b
     cdef public long long n
+    cdef public bint keys
     cdef double[:] _tk
     cdef long long[:] _sq
     cdef int[:] _kd

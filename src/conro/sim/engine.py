@@ -58,13 +58,15 @@ def _zeros(code: str, n: int) -> Any:
 
 class Block:
     """Entries side by side: times, sequence numbers, kinds and modules in arrays, the
-    arguments in two lists; `n` of them, room for `len(a)`, grown by doubling (KEYED)."""
+    arguments in two lists; `n` of them, room for `len(a)`, grown by half again (KEYED).
+    Without `keys`, no times nor sequence numbers (the heap's slots: the heap has them)."""
 
-    __slots__ = ("tk", "sq", "kd", "mi", "a", "b", "n", "_tk", "_sq", "_kd", "_mi")
+    __slots__ = ("tk", "sq", "kd", "mi", "a", "b", "n", "keys", "_tk", "_sq", "_kd", "_mi")
 
-    def __init__(self, room: int) -> None:
-        self.tk = _zeros("d", room)
-        self.sq = _zeros("q", room)
+    def __init__(self, room: int, keys: bool = True) -> None:
+        self.keys = keys
+        self.tk = _zeros("d", room if keys else 0)
+        self.sq = _zeros("q", room if keys else 0)
         self.kd = _zeros("i", room)
         self.mi = _zeros("i", room)
         self.a: list[Any] = [None] * room
@@ -94,14 +96,16 @@ class Block:
         self.n = n + 1
 
     def grow(self) -> None:
-        """Double the room."""
-        m = len(self.a)
+        """Half as much room again (doubling would leave a quarter of a big robot's queue
+        empty on average, where this leaves a sixth)."""
+        m = max(16, len(self.a) >> 1)
         self._tk = None
         self._sq = None
         self._kd = None
         self._mi = None
-        self.tk.frombytes(bytes(8 * m))
-        self.sq.frombytes(bytes(8 * m))
+        if self.keys:
+            self.tk.frombytes(bytes(8 * m))
+            self.sq.frombytes(bytes(8 * m))
         self.kd.frombytes(bytes(4 * m))
         self.mi.frombytes(bytes(4 * m))
         self.a.extend([None] * m)
@@ -146,7 +150,7 @@ class Engine:
         self.hs = _zeros("q", room)
         self.hx = _zeros("i", room)
         self.n = 0  # entries in the heap (KEYED)
-        self.slots = Block(room)  # the heap entries' kinds, modules and arguments
+        self.slots = Block(room, keys=False)  # the heap entries' kinds, modules, arguments
         self.free = _zeros("i", room)  # slots free below slots.n (a stack)
         self.nfree = 0
         self._heap_views()
@@ -298,10 +302,16 @@ class Engine:
             slots.b[x] = b
             return x
         x = slots.n
-        slots.add(0.0, 0, kind, i, a, b)
+        if x == len(slots.a):
+            slots.grow()
+        slots._kd[x] = kind
+        slots._mi[x] = i
+        slots.a[x] = a
+        slots.b[x] = b
+        slots.n = x + 1
         if len(self.free) < slots.n:  # room to free every slot
             self._free = None
-            self.free.frombytes(bytes(4 * len(self.free)))
+            self.free.frombytes(bytes(4 * max(16, len(self.free) >> 1)))
             self._free = self.free
         return x
 
@@ -380,8 +390,8 @@ class Engine:
         hx[pos] = x
 
     def _grow(self) -> None:
-        """Double the heap's room."""
-        m = len(self.hx)
+        """Half as much room again for the heap (as Block.grow)."""
+        m = max(16, len(self.hx) >> 1)
         self._hk = None
         self._hs = None
         self._hx = None

@@ -65,7 +65,7 @@ class Observer:
         # by module number: the time its behaviour starts and the behaviour's index (-1:
         # none yet); see started()
         self._start_t = array("d")
-        self._start_b = array("l")
+        self._start_b = array("h")  # (a behaviour's index, or -1)
         # message kind -> frames sent again after a missing acknowledgement (the world's
         # frame counts include them): frames minus these are messages
         self.retried: dict[int, int] = {}
@@ -149,7 +149,7 @@ class Observer:
         if i >= have:  # grown by half again at least, not a module at a time
             grow = max(i + 1 - have, have >> 1, 64)
             self._start_t.extend(array("d", (0.0,)) * grow)
-            self._start_b.extend(array("l", (-1,)) * grow)
+            self._start_b.extend(array("h", (-1,)) * grow)
         self._start_t[i] = t
         self._start_b[i] = index
 

@@ -132,7 +132,7 @@ class World:
         self.frames_sent = 0
         self.frames_by_kind: dict[int, int] = {}  # message kind -> frames sent (repeats included)
         self.bytes_by_kind: dict[int, int] = {}  # message kind -> bytes of those frames
-        self.sent_by = array("q")  # frames sent by each module (repeats included)
+        self.sent_by = array("I")  # frames sent by each module (repeats included; 32 bits)
         # called as f(world, t) before a topology event
         self.before_change: Callable[[World, float], None] | None = None
         self.frames_lost = 0
