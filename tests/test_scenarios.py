@@ -67,6 +67,29 @@ def test_each_epoch_lists_its_links_sorted_male_end_first():
     assert [e["links"] for e in epochs] == [whole, [x for x in whole if x != "s1.f-s2.b"], whole]
 
 
+@pytest.mark.parametrize(
+    "modules, shared",
+    [
+        (["a", "a0", "b"], True),  # names whose links come out in their texts' order
+        # "a+.f-..." sorts before "a.f-...": sorted afterwards (and not all shared)
+        (["a", "a+", "a0", "b"], False),
+    ],
+)
+def test_an_epochs_links_are_sorted_and_share_the_files_own_texts(modules, shared):
+    links = [f"{m}.f-{n}.b" for m, n in zip(modules, modules[1:], strict=False)]
+    links[0] = f"{modules[1]}.b-{modules[0]}.f"  # this one spelled female end first
+    spec = {"name": "s", "robot": {"modules": modules, "links": links}, "until": 1.0}
+    from conro.scenario import load_scenario
+
+    loaded = load_scenario(spec)
+    got = run_scenario(loaded).epochs[-1]["links"]
+    canonical = [f"{modules[0]}.f-{modules[1]}.b", *links[1:]]
+    assert got == sorted(canonical)
+    if shared:  # every text the file spelled male end first is the file's string
+        written = {id(t) for t in loaded.model.robot.links}
+        assert [id(t) in written for t in got] == [t != canonical[0] for t in got]
+
+
 def test_snake_to_t_reconfigures_itself_then_strokes():
     result = run_scenario(SCENARIOS / "snake-to-t.yaml")
     notes = [
