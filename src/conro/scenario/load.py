@@ -79,7 +79,7 @@ class Loaded:
 
     def take_robot(self) -> Configuration:
         """The initial Configuration, handed over to a run's world, which keeps its own
-        tables: a big robot's is then not held twice through the run (about 280 bytes a
+        tables: a big robot's is then not held twice through the run (about 180 bytes a
         module: the slots, their lists and the links).  The next reader builds it again."""
         robot, self._robot = self.robot, None
         return robot

@@ -291,28 +291,24 @@ class Engine:
 
     # -- the heap (hk, hs, hx) and its slots (KEYED) ----------------------------------
     def _slot(self, kind: int, i: int, a: Any, b: Any) -> int:
-        """A slot holding an entry's kind, module and arguments."""
+        """A slot holding an entry's kind, module and arguments (a freed one if any)."""
         slots = self.slots
         if self.nfree:
             self.nfree -= 1
             x = self._free[self.nfree]
-            slots._kd[x] = kind
-            slots._mi[x] = i
-            slots.a[x] = a
-            slots.b[x] = b
-            return x
-        x = slots.n
-        if x == len(slots.a):
-            slots.grow()
+        else:
+            x = slots.n
+            if x == len(slots.a):
+                slots.grow()
+            slots.n = x + 1
+            if len(self.free) < slots.n:  # room to free every slot
+                self._free = None
+                self.free.frombytes(bytes(4 * max(16, len(self.free) >> 1)))
+                self._free = self.free
         slots._kd[x] = kind
         slots._mi[x] = i
         slots.a[x] = a
         slots.b[x] = b
-        slots.n = x + 1
-        if len(self.free) < slots.n:  # room to free every slot
-            self._free = None
-            self.free.frombytes(bytes(4 * max(16, len(self.free) >> 1)))
-            self._free = self.free
         return x
 
     def _take(self) -> None:

@@ -78,11 +78,12 @@ class Observer:
     def note(self, t: float, i: int, what: str, detail: Any) -> None:
         if what == "behaviour":
             self._started(i, t + detail[2], detail[0])
-            shared = self._shared.get(repr(detail))
+            text = repr(detail)
+            shared = self._shared.get(text)
             if shared is not None:
                 detail = shared  # one fewer tuple and float pair kept (about 125 bytes)
             elif len(self._shared) < _SHARED_MAX:
-                self._shared[repr(detail)] = detail
+                self._shared[text] = detail
         elif what == "retry":
             self.retried[detail[1]] = self.retried.get(detail[1], 0) + 1
         elif what == "topology":
