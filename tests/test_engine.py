@@ -73,3 +73,16 @@ def test_a_refill_keeps_what_the_heap_still_holds():
 def test_random_storms_give_the_same_bytes_as_with_one_heap(seed):
     with pytest.MonkeyPatch.context() as mp:
         _both(as_scenario(make_storm(seed, max_modules=60)), mp)
+
+
+def test_a_time_that_is_not_a_float_pops_as_given():
+    # A scenario's integer time stays an int through the queue in both builds (the
+    # compiled one keeps it beside its arrays: sim/engine.py `exact`), in the heap and in
+    # a later bucket; a float time pops as the float.
+    eng = Engine()
+    eng.at(0, 1, 2)
+    eng.at(5, 1, 3)
+    eng.at(5.0, 1, 4)
+    got = [eng.pop() for _ in range(3)]
+    assert [(type(e[0]), e[0], e[3]) for e in got] == [(int, 0, 2), (int, 5, 3), (float, 5.0, 4)]
+    assert eng.pop() is None and not eng.exact

@@ -45,7 +45,12 @@ def test_topology_notes_share_one_tuple_per_pair_of_masks():
 
 def test_behaviour_notes_of_one_text_share_one_tuple_and_equal_ones_that_print_apart_do_not():
     obs = Observer()
-    details = [(1, 0.5, 0.0), (1, 0.5, 0.0), (1, 0.5, -0.0), (True, 0.5, 0.0), (1, 0.5, 0)]
+    # (made at run time: equal tuple literals in one function are one constant object)
+    details = [
+        tuple(d)
+        for d in ([1, 0.5, 0.0], [1, 0.5, 0.0], [1, 0.5, -0.0], [True, 0.5, 0.0], [1, 0.5, 0])
+    ]
+    assert details[0] is not details[1]
     for i, d in enumerate(details):
         obs.note(0.1 * i, i, "behaviour", d)
     got = [r[3] for r in obs.records]
@@ -58,3 +63,15 @@ def test_behaviour_notes_of_one_text_share_one_tuple_and_equal_ones_that_print_a
     two.note(0.0, 0, "behaviour", (1, 0.5, 0.0))
     two.note(0.1, 1, "behaviour", (1, 0.5, 0.0))
     assert two.nbytes() - one.nbytes() < 64
+
+
+def test_behaviour_texts_kept_for_sharing_are_bounded(monkeypatch):
+    from conro.sim import observer
+
+    monkeypatch.setattr(observer, "_SHARED_MAX", 1)
+    obs = Observer()
+    for i, d in enumerate([[1, 0.5, 0.0], [2, 0.5, 0.0], [2, 0.5, 0.0], [1, 0.5, 0.0]]):
+        obs.note(0.1 * i, i, "behaviour", tuple(d))  # (four objects)
+    got = [r[3] for r in obs.records]
+    assert len(obs._shared) == 1
+    assert got[3] is got[0] and got[2] is not got[1]  # only the first text is kept

@@ -112,18 +112,15 @@ def _links(world: World, known: Sequence[str] = ()) -> list[str]:
     string itself: a big robot's result then holds no second copy of each (64 bytes a
     link), nor ever all of them at once."""
     names, peer, present = world.names, world.peer, world.present
-    n = len(names)
-    # Module by module in name order, each one's male ends f, l, r: the texts' own sorted
-    # order (a name is followed by ".", which sorts before any other character of a name
-    # but a few punctuation marks: the check below sorts what such names leave unsorted).
-    order: Iterable[int] = range(n)
-    if any(names[j] > names[j + 1] for j in range(n - 1)):  # (modules added since)
-        order = sorted(order, key=names.__getitem__)
+    # Module by module (the world's modules are in name order, but for any added since),
+    # each one's male ends f, l, r: the texts' own sorted order (a name is followed by
+    # ".", which sorts before any other character of a name but a few punctuation marks).
+    # What names added or such names leave unsorted is sorted at the end (and may then
+    # miss its file's string: only the sharing depends on the order).
     out = []
     k, nk = 0, len(known)
-    for i in order:
+    for i, name in enumerate(names):
         if present[i]:
-            name = names[i]
             for c in (3, 1, 2):
                 q = peer[i * 4 + c]
                 if q >= 0:
