@@ -7,6 +7,7 @@ test_link.py they pin the handshake, the copies, the back-offs and the give-up p
 
 from conro.core import actions as A
 from conro.core import link as L
+from conro.core.controller import Controller
 from conro.core.params import LinkParams
 from conro.core.ports import B, F
 from conro.core.ports import L as LEFT
@@ -19,24 +20,46 @@ P = LinkParams()
 SIGS = (100, 101, 102, 103)
 
 
-class Owner:
-    """Stands in for the controller: records every callback of the link layer."""
+class Owner(Controller):
+    """Stands in for the controller: records every callback of the link layer.  (A
+    Controller, so that the compiled build's link can hold it: link.pxd types its owner;
+    its own state is never set up, only the callbacks are overridden.)"""
 
     def __init__(self):
         self.calls = []
         self.rng = Rng(5)
 
-    def __getattr__(self, name):
-        if not name.startswith("link_"):
-            raise AttributeError(name)
+    def _record(self, name, args):
+        # every callback but link_signed has `now` first: leave it out
+        self.calls.append((name,) + (args if name == "link_signed" else args[1:]))
 
-        def record(*args):
-            # every callback but link_signed has `now` first: leave it out
-            self.calls.append((name,) + (args if name == "link_signed" else args[1:]))
-            if name == "link_stamp":
-                return args[2]
+    def link_evidence(self, *args):
+        self._record("link_evidence", args)
 
-        return record
+    def link_signed(self, *args):
+        self._record("link_signed", args)
+
+    def link_delivered(self, *args):
+        self._record("link_delivered", args)
+
+    def link_received(self, *args):
+        self._record("link_received", args)
+
+    def link_absent(self, *args):
+        self._record("link_absent", args)
+
+    def link_retry(self, *args):
+        self._record("link_retry", args)
+
+    def link_gave_up(self, *args):
+        self._record("link_gave_up", args)
+
+    def link_bad_frame(self, *args):
+        self._record("link_bad_frame", args)
+
+    def link_stamp(self, *args):
+        self._record("link_stamp", args)
+        return args[2]  # the payload as it was
 
     def names(self):
         return [c[0] for c in self.calls]

@@ -130,5 +130,21 @@ def test_the_dispatch_tables_are_what_the_transitions_compile_to():
     assert L._compile() == L.CELLS and P._compile() == P.CELLS
     assert len(L.CELLS) == len(L.STATE_NAMES) * len(L.EVENT_NAMES)
     assert L.CELLS[L.IDLE * len(L.EVENT_NAMES) + L.TIMER_DUE] == ()  # illegal: no row
-    assert L.CELLS[L.IDLE * len(L.EVENT_NAMES) + L.UP] is L.Link._answer
+    assert L.CELLS[L.IDLE * len(L.EVENT_NAMES) + L.UP] == L.ACTION_NAMES.index("answer")
     assert P.CELLS[P.INACTIVE * len(P.EVENT_NAMES) + P.RESIGNED] is None
+
+
+def test_the_link_table_numbers_each_of_its_guards_and_actions_once():
+    # Link._act and Link._guard go by these numbers (C constants in the compiled build,
+    # link.pxd): every action and guard of the table has one, and each has its method.
+    assert sorted(L.ACTION_NAMES) == sorted({row[3] for row in L.TRANSITIONS})
+    assert sorted(L.GUARD_NAMES) == sorted({row[2] for row in L.TRANSITIONS} - {None})
+    for name in L.ACTION_NAMES + L.GUARD_NAMES:
+        assert callable(getattr(L.Link, "_" + name))
+    # a cell with a guarded row: the guard by its number, then the unguarded row
+    cell = L.CELLS[L.ACKW * len(L.EVENT_NAMES) + L.DOWN]
+    guard = L.GUARD_NAMES.index("after_last_byte")
+    assert [(g if g == guard else None, L.ACTION_NAMES[a]) for g, a in cell] == [
+        (guard, "delivered"),
+        (None, "nothing"),
+    ]

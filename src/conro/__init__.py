@@ -38,6 +38,8 @@ COMPILABLE = (
     "conro.sim.engine",
     "conro.sim.world",
     "conro.sim.observer",
+    "conro.sim.pieces",
+    "conro.sim.kinematic",
 )
 
 __all__ = ["__version__", "compiled", *_LAZY]

@@ -109,6 +109,15 @@ RX_SIG = 4  # h: the signature of the last frame delivered up (0: none yet)
 DUE = 0  # t: local time the latest timer fires
 FRAME_END = 4  # t: local time our frame's last byte leaves
 
+# What a new Link's three arrays start as (it takes copies): every connector IDLE, its
+# next frame fresh, nothing delivered yet; no timer, no token, no signature.
+_NEW_B = bytearray(6 * 4)
+for _c in range(4):
+    _NEW_B[TX_TAG + _c] = TX_FRESH
+    _NEW_B[RX_TAG + _c] = TAG_NONE
+_NEW_H = array("H", (0,) * 8)
+_NEW_T = array("d", (0.0,) * 8)
+
 
 class Link:
     """Per-connector handshake machines of one module.
@@ -136,13 +145,10 @@ class Link:
         # Per connector c, in three small arrays (a module's link layer costs a few hundred
         # bytes): b[STATE + c] etc. (the offsets below), h[TOKEN + c], h[RX_SIG + c],
         # t[DUE + c], t[FRAME_END + c].
-        b = bytearray(6 * 4)
-        for c in range(4):
-            b[TX_TAG + c] = TX_FRESH
-            b[RX_TAG + c] = TAG_NONE
-        self.b = b
-        self.h = array("H", (0,) * 8)
-        self.t = array("d", (0.0,) * 8)
+        # (copies of ready ones: a link is made on each module's first communication)
+        self.b = _NEW_B[:]
+        self.h = _NEW_H[:]
+        self.t = _NEW_T[:]
         self.queue = None  # per connector: None or a list of (kind, payload)
         self.illegal = 0  # events the table has no row for
 
@@ -243,15 +249,48 @@ class Link:
         acts; an event with no row is counted and noted as illegal."""
         state = self.b[c]
         cell = CELLS[state * _EVENTS + event]
-        if cell.__class__ is not tuple:  # one row, no guard: its action
-            cell(self, now, c, out)
+        if cell.__class__ is int:  # one row, no guard: its action
+            self._act(cell, now, c, out)
             return
         for guard, action in cell:  # guarded rows in order, the unguarded one last
-            if guard is None or guard(self, now, c):
-                action(self, now, c, out)
+            if guard == NO_GUARD or self._guard(guard, now, c):
+                self._act(action, now, c, out)
                 return
         self.illegal += 1
         out.append((NOTE, "illegal", ("link", c, state, event)))
+
+    def _guard(self, guard, now, c):
+        """The guard numbered `guard` (its index in GUARD_NAMES)."""
+        if guard == G_AFTER_LAST_BYTE:
+            return self._after_last_byte(now, c)
+        return self._line_held_dead(now, c)
+
+    def _act(self, action, now, c, out):
+        """The action numbered `action` (its index in ACTION_NAMES).  The table holds
+        numbers, not the methods: the compiled build calls each method directly, where a
+        method taken from the table would be a Python call (most frequent first)."""
+        if action == A_NOTHING:
+            return
+        if action == A_ANSWER:
+            self._answer(now, c, out)
+        elif action == A_TRANSMIT:
+            self._transmit(now, c, out)
+        elif action == A_ACKNOWLEDGE:
+            self._acknowledge(now, c, out)
+        elif action == A_DELIVERED:
+            self._delivered(now, c, out)
+        elif action == A_REQUEST:
+            self._request(now, c, out)
+        elif action == A_TAKE:
+            self._take(now, c, out)
+        elif action == A_RESUME:
+            self._resume(now, c, out)
+        elif action == A_ABSENT:
+            self._absent(now, c, out)
+        elif action == A_RETRY:
+            self._retry(now, c, out)
+        else:  # A_WAIT_OUT
+            self._wait_out(now, c, out)
 
     # guards
     def _after_last_byte(self, now, c):
@@ -413,15 +452,46 @@ class Link:
 
 _EVENTS = len(EVENT_NAMES)
 
+# The table's guards and actions by number (Link._guard and Link._act go by these).
+GUARD_NAMES = ("after_last_byte", "line_held_dead")
+NO_GUARD = -1
+G_AFTER_LAST_BYTE = 0
+G_LINE_HELD_DEAD = 1
+ACTION_NAMES = (
+    "nothing",
+    "answer",
+    "transmit",
+    "acknowledge",
+    "delivered",
+    "request",
+    "take",
+    "resume",
+    "absent",
+    "retry",
+    "wait_out",
+)
+A_NOTHING = 0
+A_ANSWER = 1
+A_TRANSMIT = 2
+A_ACKNOWLEDGE = 3
+A_DELIVERED = 4
+A_REQUEST = 5
+A_TAKE = 6
+A_RESUME = 7
+A_ABSENT = 8
+A_RETRY = 9
+A_WAIT_OUT = 10
+
 
 def _compile():
-    """TRANSITIONS as a flat tuple indexed by state * events + event: the action of a cell
-    with one unguarded row, else its rows as (guard, action) pairs (none: illegal)."""
+    """TRANSITIONS as a flat tuple indexed by state * events + event: the action number of
+    a cell with one unguarded row, else its rows as (guard, action) number pairs, the
+    guard NO_GUARD for none (no rows: illegal)."""
     cells = [[] for _ in range(len(STATE_NAMES) * _EVENTS)]
     for state, event, guard, action, _ in TRANSITIONS:
-        g = None if guard is None else getattr(Link, "_" + guard)
-        cells[state * _EVENTS + event].append((g, getattr(Link, "_" + action)))
-    return tuple(c[0][1] if len(c) == 1 and c[0][0] is None else tuple(c) for c in cells)
+        g = NO_GUARD if guard is None else GUARD_NAMES.index(guard)
+        cells[state * _EVENTS + event].append((g, ACTION_NAMES.index(action)))
+    return tuple(c[0][1] if len(c) == 1 and c[0][0] == NO_GUARD else tuple(c) for c in cells)
 
 
 CELLS = _compile()

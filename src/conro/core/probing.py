@@ -35,6 +35,8 @@ from .registry import TICK_KEY
 
 NEVER = -1.0e30
 NO_SIG = 0  # signatures are 4..65535 (codes 1..16383); 0: none heard on the connector yet
+_NO_EVIDENCE = array("d", (NEVER,) * 8)  # what a new prober's last_ev starts as (a copy)
+_NONE_HEARD = array("H", (NO_SIG,) * 4)  # and its heard
 _NONE = ()
 
 # -- one connector's machine ------------------------------------------------------------------
@@ -115,7 +117,7 @@ class Prober:
         # Local times of the latest evidence and communication per connector; float arrays
         # hold no float objects, which halves the module's memory.
         # [c]: latest evidence on connector c; [4 + c]: latest communication on it.
-        self.last_ev = array("d", (NEVER, NEVER, NEVER, NEVER, NEVER, NEVER, NEVER, NEVER))
+        self.last_ev = _NO_EVIDENCE[:]  # (a copy of a ready array: no tuple to convert)
         self.prior = p.misses_needed(p.loss)
         self.misses = self.prior
         self.limit = p.silence_limit(self.misses)
@@ -128,7 +130,7 @@ class Prober:
         # (the code is drawn at power-up: not unique, never an address); heard[c] is the
         # signature last heard on c.
         self.sigs = _signatures(code)
-        self.heard = array("H", (NO_SIG, NO_SIG, NO_SIG, NO_SIG))
+        self.heard = _NONE_HEARD[:]
         self.swapped = 0  # active connectors whose neighbour changed without a gap
         # Ticks done, counted up to settle_ticks; settle_ticks + 1 once the controller has
         # been told that probing settled.

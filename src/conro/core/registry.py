@@ -63,20 +63,23 @@ SLOT_NAMES = (
 TOKEN_MASK = 0xFFFF  # tokens wrap: a timer lives far less than 65,536 replacements
 
 
+# (The functions spell SLOT_BITS, SLOT_MASK and TOKEN_MASK out: in the compiled build they
+# are C arithmetic, registry.pxd, where the names would be Python lookups; a test pins that
+# they agree.)
 def timer_key(token, slot):
-    return token << SLOT_BITS | slot
+    return token << 4 | slot
 
 
 def key_slot(key):
-    return key & SLOT_MASK
+    return key & 15
 
 
 def key_token(key):
-    return key >> SLOT_BITS
+    return key >> 4
 
 
 def next_token(token):
-    return (token + 1) & TOKEN_MASK
+    return (token + 1) & 0xFFFF
 
 
 TICK_KEY = timer_key(0, SLOT_PROBE)  # the key of every probing tick

@@ -10,3 +10,6 @@ cpdef long crc8(const unsigned char[:] data, Py_ssize_t end) except? -1
 
 @cython.locals(n=cython.Py_ssize_t, frame=bytearray)
 cpdef bytes encode_frame(kind, seq, payload=*, fresh=*, sig=*)
+
+@cython.locals(n=cython.Py_ssize_t, h=cython.long)
+cpdef decode_frame(data)

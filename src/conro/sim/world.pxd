@@ -7,12 +7,15 @@
 # C doubles (the same IEEE doubles as Python's floats); module, connector and port numbers
 # and the counters are C integers (64 bits: far beyond any run); the per-module arrays
 # stay objects (they grow when a module is added during a run), and the loop reads those
-# of numbers through C views of them, let go while a module is added (World._views).
+# of numbers through C views of them, let go while a module is added (World._views).  Only
+# the loop takes a view into a local: the small functions it calls at every event index
+# the World's own (a view in a local is an atomic count taken and dropped at each call).
 
 cimport cython
 from conro.core.controller cimport Controller
 from conro.core.params cimport LinkParams
 from conro.core.probing cimport Prober
+from conro.core.rng cimport derive_seed
 from conro.sim.engine cimport Engine
 
 # The kinds of event and the action codes, compared at every event: C constants (they are
@@ -68,6 +71,11 @@ cdef class World:
     cdef double[:] _flast
     cdef double[:] _fstep
 
+    # building: a module and a link at a time (100,000 of each for a big robot)
+    cpdef long _new_module(self, name, t, start=*) except -1
+    cpdef long _port(self, name, long c) except -1
+    @cython.locals(pa=cython.long, pb=cython.long, src=cython.long, dst=cython.long)
+    cpdef _attach(self, a, ca, b, cb, how=*)
     @cython.locals(eng=Engine, op=cython.long, port=cython.long, q=cython.long)
     cpdef _do(self, long i, t, acts)
     @cython.locals(q=cython.long, j=cython.long, k=cython.Py_ssize_t, cj=Controller,
@@ -76,7 +84,7 @@ cdef class World:
     @cython.locals(q=cython.long, kind=cython.long)
     cpdef _send(self, long i, t, long c, frame)
     @cython.locals(alive=bytearray, base=cython.long, c=cython.long, q=cython.long,
-                   j=cython.long, peer="int[:]")
+                   j=cython.long)
     cpdef _pulse(self, long i, t, long mask, sigs)
 
 @cython.locals(eng=Engine, ci=Controller, cj=Controller, ctl=list, alive=bytearray,
@@ -88,24 +96,21 @@ cdef class World:
 cpdef long _loop(World world, until) except? -1
 
 @cython.locals(pr=Prober, alive=bytearray, folded=bytearray, pulsed=bytearray,
-               live=cython.long, n=cython.long, c=cython.long, q=cython.long, k=cython.long,
-               peer="int[:]")
+               live=cython.long, n=cython.long, c=cython.long, q=cython.long, k=cython.long)
 cpdef bint _fold_tick(World world, long i, Controller ci, t, step) except -1
 
 @cython.locals(nxt=cython.double, step=cython.double, last=cython.double, n=cython.long)
 cdef double _advance(World world, long k, double t) except? -1.0
 
-@cython.locals(alive=bytearray, c=cython.long, q=cython.long, j=cython.long, cj=Controller,
-               peer="int[:]")
+@cython.locals(alive=bytearray, c=cython.long, q=cython.long, j=cython.long, cj=Controller)
 cdef _spread(World world, long k, double last)
 
 cdef _unfold(World world, long k, double t)
 
 cdef _unfold_port(World world, long port, double t)
 
-@cython.locals(folded=bytearray, c=cython.long, q=cython.long, cj=Controller,
-               peer="int[:]")
+@cython.locals(folded=bytearray, c=cython.long, q=cython.long, cj=Controller)
 cdef _prepare(World world, long j, double t)
 
-@cython.locals(c=cython.long, q=cython.long, peer="int[:]")
+@cython.locals(c=cython.long, q=cython.long)
 cdef _unfold_unpulsed(World world, long i, double t, long mask)

@@ -181,10 +181,10 @@ class World:
         # (a second of 2 at 100,000 modules); what was built is aged as after run().
         with gc_paused():
             for name in modules:
-                self._new_module(name, 0.0, start=True)
+                self._new_module(name, 0.0, True)
             self._views()
-            for link in links:
-                self._attach(*link, how="start")
+            for a, ca, b, cb in links:
+                self._attach(a, ca, b, cb, "start")
             _age_young_objects()
         self.body.built()
 
@@ -474,7 +474,6 @@ class World:
 
     def _pulse(self, i: int, t: float, mask: int, sigs: Sequence[int]) -> None:
         """Pulses of a PROBE action outside the tick's fast path (written out in _run)."""
-        peer = self._peer
         alive = self.alive
         base = i * 4
         loss = self.loss
@@ -483,7 +482,7 @@ class World:
             _unfold_unpulsed(self, i, t, mask)
         for c in range(4):
             if mask >> c & 1:
-                q = peer[base + c]
+                q = self._peer[base + c]
                 if q < 0:
                     continue
                 j = q >> 2
@@ -718,14 +717,13 @@ def _fold_tick(world: World, i: int, ci: Controller, t: float, step: float) -> b
         return False
     if world.loss:
         return False
-    peer = world._peer
     alive = world.alive
     folded = world.folded
     pulsed = world.pulsed
     live = 0
     n = 0
     for c in range(4):
-        q = peer[i * 4 + c]
+        q = world._peer[i * 4 + c]
         if q >= 0 and alive[q >> 2]:
             k = q >> 2
             # Its evidence on c must come one spacing apart: from a neighbour that is
@@ -770,10 +768,9 @@ def _advance(world: World, k: int, t: float) -> float:
 
 def _spread(world: World, k: int, last: float) -> None:
     """Folded module k's latest pulse, at `last`, as its neighbours' evidence."""
-    peer = world._peer
     alive = world.alive
     for c in range(4):
-        q = peer[k * 4 + c]
+        q = world._peer[k * 4 + c]
         if q >= 0 and alive[q >> 2]:
             j = q >> 2
             cj = world.ctl[j]
@@ -802,10 +799,9 @@ def _prepare(world: World, j: int, t: float) -> None:
         _unfold(world, j, t)
     if not world.nfolded:
         return
-    peer = world._peer
     folded = world.folded
     for c in range(4):
-        q = peer[j * 4 + c]
+        q = world._peer[j * 4 + c]
         if q >= 0 and folded[q >> 2]:
             cj = world.ctl[j]
             cj.prober.last_ev[c] = _advance(world, q >> 2, t) * world._rate[j]
@@ -814,9 +810,8 @@ def _prepare(world: World, j: int, t: float) -> None:
 def _unfold_unpulsed(world: World, i: int, t: float, mask: int) -> None:
     """Module i's tick at t pulsed only `mask`: its folded neighbours on the others will
     not hear it one spacing on, so they tick for real."""
-    peer = world._peer
     for c in range(4):
         if not mask >> c & 1:
-            q = peer[i * 4 + c]
+            q = world._peer[i * 4 + c]
             if q >= 0:
                 _unfold_port(world, q, t)
