@@ -9,6 +9,7 @@
 from conro.core.params cimport LinkParams
 from conro.core.rng cimport Rng
 from conro.core.link cimport Link
+from conro.core.messages cimport decode_echo, decode_explore, decode_start, decode_sync, stamp
 from conro.core.negotiation cimport Negotiation
 from conro.core.probing cimport Prober
 

@@ -249,7 +249,7 @@ class Link:
         acts; an event with no row is counted and noted as illegal."""
         state = self.b[c]
         cell = CELLS[state * _EVENTS + event]
-        if cell.__class__ is int:  # one row, no guard: its action
+        if type(cell) is int:  # one row, no guard: its action
             self._act(cell, now, c, out)
             return
         for guard, action in cell:  # guarded rows in order, the unguarded one last

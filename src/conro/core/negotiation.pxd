@@ -9,6 +9,8 @@
 # numbers that fit the frames' fields: the newest epoch and generation heard, total,
 # depth, axial, masks, flags, gait, state, parent (160 bytes a module instead of 240).
 
+from conro.core.messages cimport encode_echo, encode_explore, encode_start, encode_sync
+
 cdef class Negotiation:
     cdef public object ctl
     cdef public object task

@@ -55,3 +55,7 @@ cdef class Prober:
     @cython.locals(bit=cython.long, state=cython.long)
     cpdef _step(self, now, long c, long event, out)
     cpdef _reestimate(self, now)
+
+# the shared tuples a prober hands out (a C call each: a new prober, a tick)
+cpdef tuple _signatures(code)
+cpdef tuple _tick_timer(tick)

@@ -36,12 +36,21 @@ _CRC = crc8_table()
 
 
 def crc8(data, end):
-    """CRC-8 (polynomial 0x07, initial value 0) of data[:end]."""
-    table = _CRC  # (a local: the compiled build reads it through a byte view, wire.pxd)
-    crc = 0
+    """CRC-8 (polynomial 0x07, initial value 0) of data[:end] (bytes or bytearray)."""
+    return _crc8(data if type(data) is bytes else bytes(data), end, 0)
+
+
+def _crc8(data, end, crc):
+    # CRC-8 of data[:end] from the running value crc.  (bytes only: the compiled build
+    # reads them in place, wire.pxd, where a byte view of any buffer would be made and
+    # checked at every frame, dearer than the CRC itself.)
+    table = _CRC
     for i in range(end):
         crc = table[crc ^ data[i]]
     return crc
+
+
+_BYTE = tuple(bytes((k,)) for k in range(256))  # each byte value as a one-byte bytes
 
 
 def encode_frame(kind, seq, payload=b"", fresh=0, sig=0):
@@ -49,14 +58,16 @@ def encode_frame(kind, seq, payload=b"", fresh=0, sig=0):
     n = len(payload) + OVERHEAD
     if n > MAX_FRAME:
         raise ValueError("frame of %d bytes exceeds MAX_FRAME" % n)
-    # One buffer, filled in place (a frame is made at every message: few allocations).
-    frame = bytearray(n)
-    frame[0] = ((kind & 0x3F) << 2) | ((fresh & 1) << 1) | (seq & 1)
-    frame[1] = (sig >> 8) & 0xFF
-    frame[2] = sig & 0xFF
-    frame[3 : n - 1] = payload
-    frame[n - 1] = crc8(frame, n - 1)
-    return bytes(frame)
+    h = ((kind & 0x3F) << 2) | ((fresh & 1) << 1) | (seq & 1)
+    hi = (sig >> 8) & 0xFF
+    lo = sig & 0xFF
+    if type(payload) is not bytes:
+        payload = bytes(payload)
+    # The CRC runs over header, signature and payload; the frame is joined from ready
+    # one-byte objects and the payload (a frame is made at every message: few objects).
+    table = _CRC
+    crc = _crc8(payload, n - OVERHEAD, table[table[table[h] ^ hi] ^ lo])
+    return _BYTE[h] + _BYTE[hi] + _BYTE[lo] + payload + _BYTE[crc]
 
 
 def decode_frame(data):
@@ -65,4 +76,7 @@ def decode_frame(data):
     if n < OVERHEAD or n > MAX_FRAME or crc8(data, n - 1) != data[n - 1]:
         return None
     h = data[0]
-    return h >> 2, h & 1, (h >> 1) & 1, data[1] << 8 | data[2], bytes(data[3 : n - 1])
+    payload = data[3 : n - 1]
+    if type(payload) is not bytes:
+        payload = bytes(payload)
+    return h >> 2, h & 1, (h >> 1) & 1, data[1] << 8 | data[2], payload

@@ -68,16 +68,15 @@ cdef class Engine:
     cpdef bint next_due(self, double until) except -1
     @cython.locals(slots=Block, x=cython.long)
     cdef long _slot(self, long kind, long i, a, b) except -1
-    @cython.locals(hk="double[:]", hs="long long[:]", hx="int[:]", x=cython.long,
-                   s=cython.longlong, n=cython.longlong, slots=Block)
+    # (the sifts index the engine's own views: a view in a local is an atomic count taken
+    # and dropped at every call, a few times an event)
+    @cython.locals(x=cython.long, s=cython.longlong, n=cython.longlong, slots=Block)
     cdef _take(self)
-    @cython.locals(hk="double[:]", hs="long long[:]", hx="int[:]", pos=cython.longlong,
-                   parent=cython.longlong, pt=cython.double)
+    @cython.locals(pos=cython.longlong, parent=cython.longlong, pt=cython.double)
     cdef _push(self, double t, long long s, long x)
-    @cython.locals(hk="double[:]", hs="long long[:]", hx="int[:]", n=cython.longlong,
-                   t=cython.double, s=cython.longlong, x=cython.long, child=cython.longlong,
-                   right=cython.longlong, ct=cython.double, rt=cython.double,
-                   lt=cython.double)
+    @cython.locals(n=cython.longlong, t=cython.double, s=cython.longlong, x=cython.long,
+                   child=cython.longlong, right=cython.longlong, ct=cython.double,
+                   rt=cython.double, lt=cython.double)
     cdef _down(self, long long pos)
     @cython.locals(m=cython.Py_ssize_t)
     cdef _grow(self)

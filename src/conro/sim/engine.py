@@ -313,9 +313,8 @@ class Engine:
 
     def _take(self) -> None:
         """Remove the root (the heap is not empty): its parts into now, kind, mod, a, b."""
-        hk, hs, hx = self._hk, self._hs, self._hx
-        x = hx[0]
-        s = hs[0]
+        x = self._hx[0]
+        s = self._hs[0]
         slots = self.slots
         self.kind = slots._kd[x]
         self.mod = slots._mi[x]
@@ -329,61 +328,59 @@ class Engine:
         if self.exact and s in self.exact:
             self.now = self.exact.pop(s)
         else:
-            self.now = hk[0]
+            self.now = self._hk[0]
         n = self.n - 1
         self.n = n
         if n:
-            hk[0] = hk[n]
-            hs[0] = hs[n]
-            hx[0] = hx[n]
+            self._hk[0] = self._hk[n]
+            self._hs[0] = self._hs[n]
+            self._hx[0] = self._hx[n]
             self._down(0)
 
     def _push(self, t: float, s: int, x: int) -> None:
         """Add slot x's entry, of time t and sequence number s: sift it up from the end."""
         if self.n == len(self.hx):
             self._grow()
-        hk, hs, hx = self._hk, self._hs, self._hx
         pos = self.n
         self.n = pos + 1
         while pos > 0:
             parent = (pos - 1) >> 1
-            pt = hk[parent]
-            if pt < t or (pt == t and hs[parent] < s):
+            pt = self._hk[parent]
+            if pt < t or (pt == t and self._hs[parent] < s):
                 break
-            hk[pos] = pt
-            hs[pos] = hs[parent]
-            hx[pos] = hx[parent]
+            self._hk[pos] = pt
+            self._hs[pos] = self._hs[parent]
+            self._hx[pos] = self._hx[parent]
             pos = parent
-        hk[pos] = t
-        hs[pos] = s
-        hx[pos] = x
+        self._hk[pos] = t
+        self._hs[pos] = s
+        self._hx[pos] = x
 
     def _down(self, pos: int) -> None:
         """Sift the entry at pos down to where its children are both later."""
-        hk, hs, hx = self._hk, self._hs, self._hx
         n = self.n
-        t = hk[pos]
-        s = hs[pos]
-        x = hx[pos]
+        t = self._hk[pos]
+        s = self._hs[pos]
+        x = self._hx[pos]
         child = 2 * pos + 1
         while child < n:
             right = child + 1
             if right < n:
-                rt = hk[right]
-                lt = hk[child]
-                if rt < lt or (rt == lt and hs[right] < hs[child]):
+                rt = self._hk[right]
+                lt = self._hk[child]
+                if rt < lt or (rt == lt and self._hs[right] < self._hs[child]):
                     child = right
-            ct = hk[child]
-            if t < ct or (t == ct and s < hs[child]):
+            ct = self._hk[child]
+            if t < ct or (t == ct and s < self._hs[child]):
                 break
-            hk[pos] = ct
-            hs[pos] = hs[child]
-            hx[pos] = hx[child]
+            self._hk[pos] = ct
+            self._hs[pos] = self._hs[child]
+            self._hx[pos] = self._hx[child]
             pos = child
             child = 2 * pos + 1
-        hk[pos] = t
-        hs[pos] = s
-        hx[pos] = x
+        self._hk[pos] = t
+        self._hs[pos] = s
+        self._hx[pos] = x
 
     def _grow(self) -> None:
         """Half as much room again for the heap (as Block.grow)."""

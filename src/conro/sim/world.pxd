@@ -17,6 +17,7 @@ from conro.core.params cimport LinkParams
 from conro.core.probing cimport Prober
 from conro.core.rng cimport derive_seed
 from conro.sim.engine cimport Engine
+from conro.sim.observer cimport Observer
 
 # The kinds of event and the action codes, compared at every event: C constants (they are
 # not module attributes in this build; nothing outside the module reads them).
@@ -29,7 +30,7 @@ cdef class World:
     cdef public object rules
     cdef public object seed
     cdef public Engine engine
-    cdef public object obs
+    cdef public Observer obs
     cdef public object rng
     cdef public object loss
     cdef public list names
@@ -84,7 +85,7 @@ cdef class World:
     @cython.locals(q=cython.long, kind=cython.long)
     cpdef _send(self, long i, t, long c, frame)
     @cython.locals(alive=bytearray, base=cython.long, c=cython.long, q=cython.long,
-                   j=cython.long)
+                   j=cython.long, cj=Controller)
     cpdef _pulse(self, long i, t, long mask, sigs)
 
 @cython.locals(eng=Engine, ci=Controller, cj=Controller, ctl=list, alive=bytearray,

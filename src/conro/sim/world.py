@@ -492,7 +492,8 @@ class World:
                     self.pulses_lost += 1
                     continue
                 self._pulses += 1
-                acts = self.ctl[j].on_probe(t * self._rate[j], q & 3, sigs[c])
+                cj = self.ctl[j]  # (a Controller: typed in the compiled build, world.pxd)
+                acts = cj.on_probe(t * self._rate[j], q & 3, sigs[c])
                 if acts:
                     self._do(j, t, acts)
 
