@@ -12,6 +12,7 @@ from conro.core.link cimport Link
 from conro.core.messages cimport decode_echo, decode_explore, decode_start, decode_sync, stamp
 from conro.core.negotiation cimport Negotiation
 from conro.core.probing cimport Prober
+from conro.core.registry cimport key_slot, key_token
 
 cdef class Controller:
     cdef public LinkParams p
