@@ -21,6 +21,7 @@ cdef long _EVENTS
 cdef long NO_GUARD, G_AFTER_LAST_BYTE, G_LINE_HELD_DEAD
 cdef long A_NOTHING, A_ANSWER, A_TRANSMIT, A_ACKNOWLEDGE, A_DELIVERED, A_REQUEST, A_TAKE
 cdef long A_RESUME, A_ABSENT, A_RETRY, A_WAIT_OUT
+cdef tuple _RAISE, _DROP
 
 cdef class Link:
     cdef public Controller up

@@ -109,6 +109,10 @@ RX_SIG = 4  # h: the signature of the last frame delivered up (0: none yet)
 DUE = 0  # t: local time the latest timer fires
 FRAME_END = 4  # t: local time our frame's last byte leaves
 
+# The LINE actions, one shared tuple each (four a frame: no tuple made, no number boxed)
+_RAISE = tuple((LINE, c, 1) for c in range(4))
+_DROP = tuple((LINE, c, 0) for c in range(4))
+
 # What a new Link's three arrays start as (it takes copies): every connector IDLE, its
 # next frame fresh, nothing delivered yet; no timer, no token, no signature.
 _NEW_B = bytearray(6 * 4)
@@ -196,7 +200,7 @@ class Link:
     def reset(self, c, out):
         """Forget everything on c (the connector was found inactive)."""
         if self.b[c] != IDLE:
-            out.append((LINE, c, 0))
+            out.append(_DROP[c])
         self.b[c] = IDLE
         self.h[c] = next_token(self.h[c])  # any timer of c is stale now
         self.b[LINE_IN + c] = 0
@@ -323,13 +327,13 @@ class Link:
             self._answer_pending(now, c, out)
             return
         self.b[c] = REQ
-        out.append((LINE, c, 1))
+        out.append(_RAISE[c])
         self._timer(now, c, self.p.t1, out)
 
     def _answer_pending(self, now, c, out):
         """Answer a raised line (B); also one that rose while we could not take it."""
         self.b[c] = ANS
-        out.append((LINE, c, 1))
+        out.append(_RAISE[c])
         # T2 runs to the first byte; the frame reaches us at its last byte.
         self._timer(now, c, self.p.t2 + self.p.frame_time(MAX_FRAME), out)
 
@@ -343,7 +347,7 @@ class Link:
         tx = self.b[TX_TAG + c]
         frame = encode_frame(kind, tx & 1, payload, tx >> 1, self.sigs[c])
         self.b[c] = ACKW
-        out.append((LINE, c, 0))
+        out.append(_DROP[c])
         out.append((SEND, c, frame))
         end = now + p.t3 + p.frame_time(len(frame))
         self.t[FRAME_END + c] = end
@@ -360,7 +364,7 @@ class Link:
     def _absent(self, now, c, out):
         """Nobody answered within T1 (REQ), or a line held High brings no data (ANS): the
         neighbour is gone; drop the queue and tell the module."""
-        out.append((LINE, c, 0))
+        out.append(_DROP[c])
         self.b[c] = IDLE
         self._drop_queue(c)
         self.up.link_absent(now, c)
@@ -403,13 +407,13 @@ class Link:
     def _acknowledge(self, now, c, out):
         """ANS, a good frame: drop our line, which acknowledges it, and resume."""
         self.b[RX_TRIES + c] = 0
-        out.append((LINE, c, 0))  # acknowledge
+        out.append(_DROP[c])  # acknowledge
         self.h[c] = next_token(self.h[c])
         self._resume(now, c, out)
 
     def _wait_out(self, now, c, out):
         """ANS, T2 out without a frame: drop our line and back off a random moment."""
-        out.append((LINE, c, 0))
+        out.append(_DROP[c])
         self.b[RX_TRIES + c] += 1
         # If the neighbour's line is still High it may be answering us in turn: wait a
         # random moment before answering it again, or the two could answer forever.
