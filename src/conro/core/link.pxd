@@ -2,10 +2,10 @@
 # is the source and runs as it is on CPython and MicroPython; this only makes the link
 # layer an extension type with C fields.  `up` is the Controller (or None), so that the
 # callbacks of every handshake are C calls; a stand-in for it (tests) subclasses
-# Controller in Python and overrides the callbacks.  Connector numbers are C longs.  The bytes, the
-# tokens and the times are C arrays in the object (no bytearray or array objects of their
-# own: 81 bytes a module for the bytes alone); they are not attributes from Python (a copy
-# would take writes silently): fields(), words() and times() read them.
+# Controller in Python and overrides the callbacks.  Connector numbers are C longs.  The
+# bytes, the tokens and the times are C arrays in the object (no bytearray or array
+# objects of their own: 81 bytes a module for the bytes alone); they are not attributes
+# from Python (a copy would take writes silently): fields(), words() and times() read them.
 
 cimport cython
 from conro.core.controller cimport Controller
