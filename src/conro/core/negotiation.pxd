@@ -23,8 +23,9 @@ cdef class Negotiation:
     cdef public double lead
     cdef public double ref
     # (the narrow numbers last, as the frames carry them: the key's epoch and generation,
-    # START's total and depth as 32-bit unsigned, its axial offset signed; connector masks, the ECHO's flags, the
-    # gait and the state a byte each, the parent connector -1 to 3)
+    # START's total and depth as 32-bit unsigned, its axial offset signed; connector
+    # masks, the ECHO's flags, the gait and the state a byte each, the parent connector
+    # -1 to 3)
     cdef public unsigned int max_epoch
     cdef public unsigned int max_gen
     cdef public unsigned int total
