@@ -40,6 +40,18 @@ def test_a_frame_is_its_payload_and_four_bytes_and_refused_beyond_max_frame():
     assert wire.decode_frame(bytes(3) + bytes((0,))) == (0, 0, 0, 0, b"")
 
 
+def test_the_codec_takes_any_bytes_like_and_hands_out_bytes():
+    # A host may hand in a frame or a payload as a bytearray or a memoryview: the CRC, the
+    # frame and the decoded payload are those of the same bytes, and always bytes.
+    frame = wire.encode_frame(5, 1, b"xy", 1, 0xABCD)
+    for like in (bytearray, memoryview):
+        assert wire.crc8(like(frame), len(frame) - 1) == wire.crc8(frame, len(frame) - 1)
+        made = wire.encode_frame(5, 1, like(b"xy"), 1, 0xABCD)
+        assert made == frame and type(made) is bytes
+        got = wire.decode_frame(like(frame))
+        assert got == (5, 1, 1, 0xABCD, b"xy") and type(got[4]) is bytes
+
+
 def test_kinds_and_tasks_have_names_and_unknown_ones_get_a_number():
     assert [registry.kind_name(k) for k in range(1, 10)] == [
         "ping",

@@ -23,7 +23,7 @@ SIGS = (100, 101, 102, 103)
 class Owner(Controller):
     """Stands in for the controller: records every callback of the link layer.  (A
     Controller, so that the compiled build's link can hold it: link.pxd types its owner;
-    its own state is never set up, only the callbacks are overridden.)"""
+    its own state is never set up, only the callbacks are overridden, below.)"""
 
     def __init__(self):
         self.calls = []
@@ -33,36 +33,34 @@ class Owner(Controller):
         # every callback but link_signed has `now` first: leave it out
         self.calls.append((name,) + (args if name == "link_signed" else args[1:]))
 
-    def link_evidence(self, *args):
-        self._record("link_evidence", args)
-
-    def link_signed(self, *args):
-        self._record("link_signed", args)
-
-    def link_delivered(self, *args):
-        self._record("link_delivered", args)
-
-    def link_received(self, *args):
-        self._record("link_received", args)
-
-    def link_absent(self, *args):
-        self._record("link_absent", args)
-
-    def link_retry(self, *args):
-        self._record("link_retry", args)
-
-    def link_gave_up(self, *args):
-        self._record("link_gave_up", args)
-
-    def link_bad_frame(self, *args):
-        self._record("link_bad_frame", args)
-
     def link_stamp(self, *args):
         self._record("link_stamp", args)
         return args[2]  # the payload as it was
 
     def names(self):
         return [c[0] for c in self.calls]
+
+
+def _recorder(name):
+    def record(self, *args):
+        self._record(name, args)
+
+    record.__name__ = name
+    return record
+
+
+# the callbacks that only report (link.py's Link docstring lists them all)
+for _name in (
+    "link_evidence",
+    "link_signed",
+    "link_delivered",
+    "link_received",
+    "link_absent",
+    "link_retry",
+    "link_gave_up",
+    "link_bad_frame",
+):
+    setattr(Owner, _name, _recorder(_name))
 
 
 def make():

@@ -11,7 +11,7 @@ from conro.core import actions as A
 from conro.core.controller import Controller
 from conro.core.params import LinkParams
 from conro.core.ports import B, F, L, R
-from conro.core.probing import NEVER, Prober
+from conro.core.probing import NEVER, NO_SIG, Prober
 from conro.core.registry import K_PING, SLOT_MASK, TICK_KEY
 from conro.core.wire import decode_frame
 
@@ -43,6 +43,14 @@ def settled_module(topo_sigs=((F, SIG),), seed=1):
         ctl.on_timer(t, tick_key(ctl)) if t else ctl.start(t)
         t += P.tick
     return ctl, t
+
+
+def test_a_new_prober_has_no_evidence_and_has_heard_no_signature():
+    pr = Prober(P, 77)
+    assert pr.evidence() == [NEVER] * 8
+    assert pr.signatures() == [NO_SIG] * 4
+    assert pr.sigs == (4 * 77, 4 * 77 + 1, 4 * 77 + 2, 4 * 77 + 3)
+    assert Prober(P, 77).sigs is pr.sigs  # one tuple for one code
 
 
 def test_the_first_tick_pulses_every_connector_and_comes_back_a_spacing_later():

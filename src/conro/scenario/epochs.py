@@ -112,11 +112,12 @@ def _links(world: World, known: Sequence[str] = ()) -> list[str]:
     string itself: a big robot's result then holds no second copy of each (64 bytes a
     link), nor ever all of them at once."""
     names, peer, present = world.names, world.peer, world.present
-    # Module by module (the world's modules are in name order, but for any added since),
-    # each one's male ends f, l, r: the texts' own sorted order (a name is followed by
-    # ".", which sorts before any other character of a name but a few punctuation marks).
-    # What names added or such names leave unsorted is sorted at the end (and may then
-    # miss its file's string: only the sharing depends on the order).
+    # Module by module in the world's order (the file's, then any added), each one's male
+    # ends f, l, r: when the file lists its modules in name order, that is the texts' own
+    # sorted order (a name is followed by ".", which sorts before any other character of
+    # a name but a few punctuation marks).  Whatever another order leaves unsorted is
+    # sorted at the end (and may then miss its file's string: only the sharing depends on
+    # the order, never the result).
     out = []
     k, nk = 0, len(known)
     for i, name in enumerate(names):

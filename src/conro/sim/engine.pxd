@@ -7,6 +7,8 @@
 
 cimport cython
 
+cdef Py_ssize_t _more(Py_ssize_t room)
+
 cdef class Block:
     cdef public object tk
     cdef public object sq

@@ -56,6 +56,13 @@ def _zeros(code: str, n: int) -> Any:
     return array(code, bytes(array(code).itemsize * n))
 
 
+def _more(room: int) -> int:
+    """How much room a full array of the queue grows by: half as much again (doubling
+    would leave a quarter of a big robot's queue empty on average, where this leaves a
+    sixth), at least 16."""
+    return max(16, room >> 1)
+
+
 class Block:
     """Entries side by side: times, sequence numbers, kinds and modules in arrays, the
     arguments in two lists; `n` of them, room for `len(a)`, grown by half again (KEYED).
@@ -96,9 +103,8 @@ class Block:
         self.n = n + 1
 
     def grow(self) -> None:
-        """Half as much room again (doubling would leave a quarter of a big robot's queue
-        empty on average, where this leaves a sixth)."""
-        m = max(16, len(self.a) >> 1)
+        """More room (_more)."""
+        m = _more(len(self.a))
         self._tk = None
         self._sq = None
         self._kd = None
@@ -303,7 +309,7 @@ class Engine:
             slots.n = x + 1
             if len(self.free) < slots.n:  # room to free every slot
                 self._free = None
-                self.free.frombytes(bytes(4 * max(16, len(self.free) >> 1)))
+                self.free.frombytes(bytes(4 * _more(len(self.free))))
                 self._free = self.free
         slots._kd[x] = kind
         slots._mi[x] = i
@@ -383,8 +389,8 @@ class Engine:
         self._hx[pos] = x
 
     def _grow(self) -> None:
-        """Half as much room again for the heap (as Block.grow)."""
-        m = max(16, len(self.hx) >> 1)
+        """More room for the heap (_more)."""
+        m = _more(len(self.hx))
         self._hk = None
         self._hs = None
         self._hx = None
