@@ -7,21 +7,29 @@ at m1 at power-up (t = 0, until 12) and once probing has settled (t = 2, until 1
 
 Columns: modules; the task's time; the whole process's wall time (interpreter start-up,
 reading and checking the file, the run, the summary and the result file) and its CPU time
-(user + system: on a shared machine wall time counts the other processes too); of it, the
-scenario's loading (`load s`: parse and validate) and the simulation (`loop s`: building
-the world and running it), both in CPU seconds of the process; heap events plus probing
-pulses delivered, per CPU second of the loop; frames sent (`messages`: the result file's
-total) and CPU µs of the loop per message; peak resident memory of the whole process
-(`getrusage` of the child, `ru_maxrss`) per module; and whether the robot agreed on one
-gait (`ok`), and when (`agreed`: the simulated time the last module agreed).
+(user + system: on a shared machine wall time counts the other processes too); of it, in
+CPU seconds of the process, the scenario's loading (`load s`: parse and validate), the
+set-up (`build s`: the world, its modules and links) and the event loop (`loop s`: from
+the built world to the end of its last event, as VisibleSim's "event loop" is counted in
+the issue); heap events plus probing pulses delivered, per CPU second of the loop; frames
+sent (`messages`: the result file's total) and CPU µs of the loop per message; peak
+resident memory of the whole process (`getrusage` of the child, `ru_maxrss`) per module;
+and whether the robot agreed on one gait (`ok`), and when (`agreed`: the simulated time
+the last module agreed).  The last lines compare the loop's cost per message at the
+largest size with the smallest.
+
+This machine's speed drifts by as much as 1.5 times over minutes, more than a 10,000-
+module run lasts: `--reps K` runs every row K times, the sizes in turn, and adds each
+row's medians (the growth line then compares medians).
 
 The child is `conro.cli.main.entry(["run", FILE, "--out", RESULT])`, the `conro run`
-command itself; this script only wraps its `load_scenario` and `run_scenario` to time
-them and to read the world's event counters.
+command itself; this script only wraps its `load_scenario`, `run_scenario`, the world's
+building and the epochs' summary to time them, and reads the world's event counters.
 
     python bench/scale.py                       # 10,000 and 100,000 modules (minutes)
     python bench/scale.py --sizes 10000         # a quick one
     python bench/scale.py --million             # and 1,000,000 (long, several GB)
+    python bench/scale.py --reps 3              # each row three times, and the medians
     python bench/scale.py --format json         # the scenario files as .json
     python bench/scale.py --profile prof/       # each run under cProfile, and its breakdown
 """
@@ -71,10 +79,13 @@ def child(scenario, result, stats, profile=None):
     import resource
 
     import conro.cli.run as cli_run
+    import conro.scenario.run as scenario_run
     from conro.cli.main import entry as conro_main
+    from conro.scenario.epochs import EpochLog
 
     times = {}
     load, run = cli_run.load_scenario, cli_run.run_scenario
+    build, finish = scenario_run._world, EpochLog.finish
 
     def timed_load(*a, **k):
         t0 = time.process_time()
@@ -83,17 +94,33 @@ def child(scenario, result, stats, profile=None):
         times["rss_after_load_kib"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
         return out
 
+    def timed_build(*a, **k):
+        # the set-up: the world, its modules and links, before the first event
+        t0 = time.process_time()
+        out = build(*a, **k)
+        times["built_at"] = time.process_time()
+        times["build"] = times["built_at"] - t0
+        return out
+
+    def timed_finish(self, *a, **k):
+        # the event loop is over (the run's steps and the fold's sync): what follows is
+        # the epochs' summary and the result
+        times.setdefault("loop_end", time.process_time())
+        return finish(self, *a, **k)
+
     def timed_run(*a, **k):
         t0, c0 = time.perf_counter(), time.process_time()
         out = run(*a, **k)
-        times["loop_wall"] = time.perf_counter() - t0
-        times["loop"] = time.process_time() - c0
+        times["run_wall"] = time.perf_counter() - t0
+        times["run"] = time.process_time() - c0
+        times["loop"] = times["loop_end"] - times["built_at"]
         times["events"] = out.world.events + out.world.pulses
         times["heap_events"] = out.world.events
         times["pulses"] = out.world.pulses
         return out
 
     cli_run.load_scenario, cli_run.run_scenario = timed_load, timed_run
+    scenario_run._world, EpochLog.finish = timed_build, timed_finish
     argv = ["run", scenario, "--out", result]
     if profile:
         import cProfile
@@ -134,8 +161,10 @@ def one(path, n, at, profile=None):
         "wall": wall,
         "cpu": usage.ru_utime + usage.ru_stime,
         "load": s["load"],
+        "build": s["build"],
         "loop": s["loop"],
-        "loop_wall": s["loop_wall"],
+        "run": s["run"],
+        "run_wall": s["run_wall"],
         "events": s["events"],
         "heap_events": s["heap_events"],
         "pulses": s["pulses"],
@@ -203,12 +232,41 @@ def where_the_time_goes(prof, r):
     st.sort_stats("tottime").print_stats(12)
 
 
+def row_text(r, until):
+    """One row of the table (a run, or the medians of several)."""
+    return (
+        f"{r['n']:>9,} {r['at']:>7g} {until:>5g} {r['wall']:>8.1f} {r['cpu']:>8.1f} "
+        f"{r['load']:>7.2f} {r['build']:>7.2f} {r['loop']:>8.1f} {r['events']:>11,} "
+        f"{r['events'] / r['loop']:>9,.0f} "
+        f"{r['messages']:>10,} {1e6 * r['loop'] / max(1, r['messages']):>7.1f} "
+        f"{r['kib_per_module']:>10.2f} {r['agreed_at'] or float('nan'):>6.2f} "
+        f"{'yes' if r['ok'] else 'NO':>3}"
+    )
+
+
+def median_row(rows):
+    """The runs of one size and task time as one row: each figure's median."""
+    from statistics import median
+
+    out = dict(rows[0])
+    for key in ("wall", "cpu", "load", "build", "loop", "run", "run_wall", "kib_per_module"):
+        out[key] = median(r[key] for r in rows)
+    out["ok"] = all(r["ok"] for r in rows)
+    return out
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--sizes", type=int, nargs="+", default=[10000, 100000])
     ap.add_argument("--million", action="store_true", help="also 1,000,000 modules (long)")
     ap.add_argument("--format", choices=("yaml", "json"), default="yaml")
     ap.add_argument("--at", type=float, nargs="+", help="only these task times (0, 2)")
+    ap.add_argument(
+        "--reps",
+        type=int,
+        default=1,
+        help="run each row this many times, the sizes in turn, and add their medians",
+    )
     ap.add_argument("--json", action="store_true", help="also print each row as JSON")
     ap.add_argument(
         "--profile",
@@ -225,38 +283,65 @@ def main():
     print(f"conro run on random trees ({args.format} scenario files); load average {load1:.2f}")
     head = (
         f"{'modules':>9} {'task at':>7} {'until':>5} {'wall s':>8} {'cpu s':>8} {'load s':>7} "
-        f"{'loop s':>8} {'events':>11} {'events/s':>9} {'messages':>10} {'µs/msg':>7} "
-        f"{'KiB/module':>10} {'agreed':>6} {'ok':>3}"
+        f"{'build s':>7} {'loop s':>8} {'events':>11} {'events/s':>9} {'messages':>10} "
+        f"{'µs/msg':>7} {'KiB/module':>10} {'agreed':>6} {'ok':>3}"
     )
     print(head)
     print("-" * len(head))
-    for n in sizes:
-        for at, until in runs:
-            with tempfile.TemporaryDirectory(prefix="conro-scale-") as tmp:
-                path = write_scenario(tmp, n, at, until, args.format)
-                prof = None
-                if args.profile:
-                    Path(args.profile).mkdir(parents=True, exist_ok=True)
-                    prof = Path(args.profile).resolve() / f"tree-{n}-at-{at:g}.prof"
-                try:
-                    r = one(path, n, at, prof)
-                except RuntimeError as e:
-                    print(f"{n:>9} {at:>7g} {until:>5g} failed: {e}", flush=True)
-                    continue
-            print(
-                f"{n:>9,} {at:>7g} {until:>5g} {r['wall']:>8.1f} {r['cpu']:>8.1f} "
-                f"{r['load']:>7.2f} {r['loop']:>8.1f} {r['events']:>11,} "
-                f"{r['events'] / r['loop']:>9,.0f} "
-                f"{r['messages']:>10,} {1e6 * r['loop'] / max(1, r['messages']):>7.1f} "
-                f"{r['kib_per_module']:>10.2f} {r['agreed_at'] or float('nan'):>6.2f} "
-                f"{'yes' if r['ok'] else 'NO':>3}",
-                flush=True,
-            )
-            if args.json:
-                print(json.dumps(r), flush=True)
-            if prof:
-                where_the_time_goes(prof, r)
+    done = {}  # (n, at) -> the rows of its runs
+    with tempfile.TemporaryDirectory(prefix="conro-scale-") as tmp:
+        files = {}
+        # The sizes in turn, rep after rep: this machine's speed drifts over minutes, and
+        # a row's median then comes from the same stretch of time as the others'.
+        for rep in range(args.reps):
+            for n in sizes:
+                for at, until in runs:
+                    if (n, at) not in files:
+                        folder = Path(tmp) / f"tree-{n}-at-{at:g}"
+                        folder.mkdir()
+                        files[n, at] = write_scenario(folder, n, at, until, args.format)
+                    prof = None
+                    if args.profile:
+                        Path(args.profile).mkdir(parents=True, exist_ok=True)
+                        name = f"tree-{n}-at-{at:g}" + (f"-{rep + 1}" if args.reps > 1 else "")
+                        prof = Path(args.profile).resolve() / f"{name}.prof"
+                    try:
+                        r = one(files[n, at], n, at, prof)
+                    except RuntimeError as e:
+                        print(f"{n:>9} {at:>7g} {until:>5g} failed: {e}", flush=True)
+                        continue
+                    done.setdefault((n, at), []).append(r)
+                    print(row_text(r, until), flush=True)
+                    if args.json:
+                        print(json.dumps(r), flush=True)
+                    if prof:
+                        where_the_time_goes(prof, r)
+    if args.reps > 1 and done:
+        print(f"medians of {args.reps} runs each:")
+        for n in sizes:
+            for at, until in runs:
+                if (n, at) in done:
+                    m = median_row(done[n, at])
+                    print(row_text(m, until), flush=True)
+                    if args.json:
+                        print(json.dumps({"median_of": len(done[n, at]), **m}), flush=True)
+    growth(done, sizes, runs)
     print(f"load average at the end {os.getloadavg()[0]:.2f} (2 cores; over 1: shared)")
+
+
+def growth(done, sizes, runs):
+    """The loop's cost per message at the largest size against the smallest (medians)."""
+    small, big = min(sizes), max(sizes)
+    for at, _ in runs:
+        if small == big or (small, at) not in done or (big, at) not in done:
+            continue
+        a, b = median_row(done[small, at]), median_row(done[big, at])
+        per_a = a["loop"] / max(1, a["messages"])
+        per_b = b["loop"] / max(1, b["messages"])
+        print(
+            f"task at {at:g}: the loop's µs a message {1e6 * per_b:.1f} at {big:,} modules, "
+            f"{1e6 * per_a:.1f} at {small:,}: {per_b / per_a:.2f} times"
+        )
 
 
 if __name__ == "__main__":

@@ -18,10 +18,10 @@ cdef class Block:
     cdef public list b
     cdef public long long n
     cdef public bint keys
-    cdef double[:] _tk
-    cdef long long[:] _sq
-    cdef int[:] _kd
-    cdef int[:] _mi
+    cdef double[::1] _tk
+    cdef long long[::1] _sq
+    cdef int[::1] _kd
+    cdef int[::1] _mi
 
     cdef _views(self)
     @cython.locals(n=cython.longlong)
@@ -35,13 +35,13 @@ cdef class Engine:
     cdef public object hs
     cdef public object hx
     cdef public long long n
-    cdef double[:] _hk
-    cdef long long[:] _hs
-    cdef int[:] _hx
+    cdef double[::1] _hk
+    cdef long long[::1] _hs
+    cdef int[::1] _hx
     cdef public Block slots
     cdef public object free
     cdef public long long nfree
-    cdef int[:] _free
+    cdef int[::1] _free
     cdef public dict exact
     cdef public dict far
     cdef public list later
@@ -60,8 +60,8 @@ cdef class Engine:
     cpdef at(self, t, long kind, long i, a=*, b=*)
     @cython.locals(k=cython.longlong, base=cython.Py_ssize_t, m=cython.Py_ssize_t,
                    j=cython.Py_ssize_t, e=cython.Py_ssize_t, entries=Block,
-                   hk="double[:]", hs="long long[:]", hx="int[:]", tk="double[:]",
-                   sq="long long[:]", kd="int[:]", mi="int[:]", ea=list, eb=list)
+                   hk="double[::1]", hs="long long[::1]", hx="int[::1]", tk="double[::1]",
+                   sq="long long[::1]", kd="int[::1]", mi="int[::1]", ea=list, eb=list)
     cpdef bint refill(self) except -1
     # `until` as a double: compared with the heap's keys as a C double (exact for any time
     # a run reaches, int or float), not boxed at every event.

@@ -1,3 +1,7 @@
+# cython: boundscheck=False, wraparound=False, initializedcheck=False
+# (The compiled build's directives for this module alone: every index here is a slot,
+# heap position or count the queue keeps below its arrays' length, never negative; the
+# checks were half of a sift's instructions.  The pure path is unchanged.)
 """A discrete-event engine in the style of SimPy's core: entries are (time, seq, ...) tuples,
 served in (time, seq) order.
 

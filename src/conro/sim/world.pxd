@@ -66,11 +66,11 @@ cdef class World:
     cdef public object boot_spread
     cdef public object body
     # C views of rate, peer, fnext, flast and fstep (World._views)
-    cdef double[:] _rate
-    cdef int[:] _peer
-    cdef double[:] _fnext
-    cdef double[:] _flast
-    cdef double[:] _fstep
+    cdef double[::1] _rate
+    cdef int[::1] _peer
+    cdef double[::1] _fnext
+    cdef double[::1] _flast
+    cdef double[::1] _fstep
 
     # building: a module and a link at a time (100,000 of each for a big robot)
     cpdef long _new_module(self, name, t, start=*) except -1
@@ -92,8 +92,8 @@ cdef class World:
                pulsed=bytearray, fold=bint, n=cython.long,
                npulse=cython.long, kind=cython.long, i=cython.long, c=cython.long,
                q=cython.long, j=cython.long, base=cython.long, mask=cython.long,
-               op=cython.long, tt=cython.double, act=tuple, sigs=tuple, rate="double[:]",
-               peer="int[:]")
+               op=cython.long, tt=cython.double, act=tuple, sigs=tuple, rate="double[::1]",
+               peer="int[::1]")
 cpdef long _loop(World world, until) except? -1
 
 @cython.locals(pr=Prober, alive=bytearray, folded=bytearray, pulsed=bytearray,
