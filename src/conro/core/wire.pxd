@@ -14,5 +14,5 @@ cpdef long _crc8(bytes data, Py_ssize_t end, long crc) except? -1
                table=bytes, crc=cython.long)
 cpdef bytes encode_frame(kind, seq, payload=*, fresh=*, sig=*)
 
-@cython.locals(n=cython.Py_ssize_t, h=cython.long)
+@cython.locals(frame=bytes, n=cython.Py_ssize_t, h=cython.long)
 cpdef decode_frame(data)

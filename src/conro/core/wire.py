@@ -67,16 +67,16 @@ def encode_frame(kind, seq, payload=b"", fresh=0, sig=0):
     # one-byte objects and the payload (a frame is made at every message: few objects).
     table = _CRC
     crc = _crc8(payload, n - OVERHEAD, table[table[table[h] ^ hi] ^ lo])
-    return _BYTE[h] + _BYTE[hi] + _BYTE[lo] + payload + _BYTE[crc]
+    return b"".join((_BYTE[h], _BYTE[hi], _BYTE[lo], payload, _BYTE[crc]))
 
 
 def decode_frame(data):
     """(kind, seq, fresh, signature, payload) of a well-formed frame, or None."""
-    n = len(data)
-    if n < OVERHEAD or n > MAX_FRAME or crc8(data, n - 1) != data[n - 1]:
+    # (bytes whatever the frame was: the payload handed up is bytes, and the compiled
+    # build reads them in place)
+    frame = data if type(data) is bytes else bytes(data)
+    n = len(frame)
+    if n < OVERHEAD or n > MAX_FRAME or _crc8(frame, n - 1, 0) != frame[n - 1]:
         return None
-    h = data[0]
-    payload = data[3 : n - 1]
-    if type(payload) is not bytes:
-        payload = bytes(payload)
-    return h >> 2, h & 1, (h >> 1) & 1, data[1] << 8 | data[2], payload
+    h = frame[0]
+    return h >> 2, h & 1, (h >> 1) & 1, frame[1] << 8 | frame[2], frame[3 : n - 1]
