@@ -73,6 +73,22 @@ def write_scenario(folder, n, at, until, fmt, seed=1):
     return path
 
 
+def write_apart(folder, n, at, until, fmt):
+    """write_scenario in a process of its own: a child's peak resident size counts its
+    parent's at the fork, and this one's would stay that of the biggest tree it wrote."""
+    code = (
+        "import sys; sys.path.insert(0, sys.argv[1]); from scale import write_scenario; "
+        "print(write_scenario(sys.argv[2], int(sys.argv[3]), float(sys.argv[4]), "
+        "float(sys.argv[5]), sys.argv[6]))"
+    )
+    here = str(Path(__file__).resolve().parent)
+    args = [here, str(folder), str(n), repr(at), repr(until), fmt]
+    out = subprocess.run([sys.executable, "-c", code, *args], capture_output=True, text=True)
+    if out.returncode != 0:
+        raise SystemExit(f"writing the {n}-module scenario failed: {out.stderr.strip()[-300:]}")
+    return Path(out.stdout.strip())
+
+
 def child(scenario, result, stats, profile=None):
     """In the child process: `conro run SCENARIO --out RESULT`, timed from inside (and
     under cProfile into the file `profile`, if given)."""
@@ -299,7 +315,7 @@ def main():
                     if (n, at) not in files:
                         folder = Path(tmp) / f"tree-{n}-at-{at:g}"
                         folder.mkdir()
-                        files[n, at] = write_scenario(folder, n, at, until, args.format)
+                        files[n, at] = write_apart(folder, n, at, until, args.format)
                     prof = None
                     if args.profile:
                         Path(args.profile).mkdir(parents=True, exist_ok=True)
