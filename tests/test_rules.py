@@ -1,6 +1,8 @@
 """Rule files: a user's file adds a gait for a new shape; broken files are refused."""
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from conro.core.joints import YAW
 from conro.model import configuration
@@ -109,3 +111,51 @@ def test_a_scenario_with_a_broken_rule_file_is_refused(tmp_path):
     scenario.write_text("name: s\nrobot: snake:2\nrules: bad.yaml\nuntil: 5\n")
     with pytest.raises(ScenarioError, match=r"rules: .*bad.yaml: rules\[0\]: unknown behaviour"):
         run_scenario(scenario)
+
+
+def _first_match(table, task, gait, role, axial, total):
+    """RuleTable.select as the rules read, every rule in order (the table indexes its
+    rules by task and gait on first use: this is what that must give)."""
+    from conro.core.rules import ANY
+
+    r, side, seg, index = role
+    for t, g, rr, sd, lo, hi, beh, k in table.rules:
+        if (
+            t in (ANY, task)
+            and g in (ANY, gait)
+            and rr in (ANY, r)
+            and sd in (ANY, side)
+            and lo <= seg <= hi
+        ):
+            phase = k[0] + axial * k[1] + index * k[2] + side * k[3] + seg * k[4]
+            if k[5] and total:
+                phase += k[5] * axial / total
+            return beh, phase % 1.0
+    return None
+
+
+@settings(max_examples=200, deadline=None)
+@given(
+    st.lists(
+        st.tuples(
+            st.integers(0, 3),  # task
+            st.integers(0, 7),  # gait
+            st.tuples(st.integers(0, 4), st.integers(0, 1), st.integers(0, 5), st.integers(-3, 3)),
+            st.integers(-5, 5),  # axial
+            st.integers(0, 9),  # total
+        ),
+        min_size=1,
+        max_size=12,
+    )
+)
+def test_select_gives_the_first_matching_rule_whatever_was_asked_before(asks):
+    """One table asked for many (task, gait) pairs in turn, as the modules of several
+    components ask it: each answer is the first rule, in the table's order, that matches."""
+    from conro.core.tasks import MOVE
+
+    table = default_rules()
+    for task, gait, role, axial, total in asks:
+        task = MOVE if task == 0 else task
+        assert table.select(task, gait, role, axial, total) == _first_match(
+            table, task, gait, role, axial, total
+        )

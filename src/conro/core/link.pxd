@@ -22,6 +22,11 @@ cdef long NO_GUARD, G_AFTER_LAST_BYTE, G_LINE_HELD_DEAD
 cdef long A_NOTHING, A_ANSWER, A_TRANSMIT, A_ACKNOWLEDGE, A_DELIVERED, A_REQUEST, A_TAKE
 cdef long A_RESUME, A_ABSENT, A_RETRY, A_WAIT_OUT
 cdef tuple _RAISE, _DROP
+# What a new Link's arrays start as: C arrays too, so that its copies of them are three
+# memcpy (converted from Python objects, they cost 3,800 instructions a link)
+cdef unsigned char _NEW_B[24]
+cdef unsigned short _NEW_H[8]
+cdef double _NEW_T[8]
 
 cdef class Link:
     cdef public Controller up

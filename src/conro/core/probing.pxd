@@ -14,6 +14,11 @@
 cimport cython
 from conro.core.params cimport LinkParams
 
+# What a new prober's evidence and signatures heard start as: C arrays, copied by memcpy
+# (NEVER and NO_SIG: probing.py)
+cdef double _NO_EVIDENCE[8]
+cdef unsigned short _NONE_HEARD[4]
+
 cdef class Prober:
     # (objects, then doubles, then the narrower numbers: no padding between them)
     cdef public LinkParams p

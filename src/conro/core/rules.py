@@ -26,13 +26,16 @@ ANY = -1
 
 
 class RuleTable:
-    __slots__ = ("gaits", "behaviours", "rules", "shapes")
+    __slots__ = ("gaits", "behaviours", "rules", "shapes", "_for")
 
     def __init__(self, gaits, behaviours, rules, shapes=()):
         self.gaits = tuple(gaits)
         self.behaviours = tuple(behaviours)
         self.rules = tuple(rules)
         self.shapes = tuple(shapes)
+        # (task, gait) -> the rules that can match it, in their order: made on first use
+        # (every module of a component asks for the same pair; a table has a dozen rules)
+        self._for = {}
 
     def gait_for(self, verdict, modules, links, lateral, spines):
         if verdict != 0:
@@ -49,12 +52,15 @@ class RuleTable:
 
     def select(self, task, gait, role, axial, total):
         """(behaviour index, phase in [0, 1)) of the first matching rule, or None."""
+        rules = self._for.get((task, gait))
+        if rules is None:
+            rules = self._for[task, gait] = tuple(
+                rule
+                for rule in self.rules
+                if (rule[0] == ANY or rule[0] == task) and (rule[1] == ANY or rule[1] == gait)
+            )
         r, side, seg, index = role
-        for t, g, rr, sd, lo, hi, beh, k in self.rules:
-            if t != ANY and t != task:
-                continue
-            if g != ANY and g != gait:
-                continue
+        for _, _, rr, sd, lo, hi, beh, k in rules:
             if rr != ANY and rr != r:
                 continue
             if sd != ANY and sd != side:

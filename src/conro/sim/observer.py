@@ -138,9 +138,9 @@ class Observer:
 
     def _settle(self) -> None:
         """Move the newest records into the arrays (every reader of the records calls it)."""
-        self._t.extend(self._new_t)
-        self._i.extend(self._new_i)
-        self._what.extend(self._new_what)
+        self._t.fromlist(self._new_t)  # (fromlist: no iterator, one resize)
+        self._i.fromlist(self._new_i)
+        self._what.fromlist(self._new_what)
         self._new_t.clear()
         self._new_i.clear()
         self._new_what.clear()
