@@ -48,14 +48,22 @@ def test_behaviour_notes_of_one_text_share_one_tuple_and_equal_ones_that_print_a
     # (made at run time: equal tuple literals in one function are one constant object)
     details = [
         tuple(d)
-        for d in ([1, 0.5, 0.0], [1, 0.5, 0.0], [1, 0.5, -0.0], [True, 0.5, 0.0], [1, 0.5, 0])
+        for d in (
+            [1, 0.5, 0.0],
+            [1, 0.5, 0.0],
+            [1, 0.5, -0.0],
+            [True, 0.5, 0.0],
+            [1, 0.5, 0],
+            [1, 0.0, 0.5],
+            [1, -0.0, 0.5],
+        )
     ]
     assert details[0] is not details[1]
     for i, d in enumerate(details):
         obs.note(0.1 * i, i, "behaviour", d)
     got = [r[3] for r in obs.records]
     assert [repr(d) for d in got] == [repr(d) for d in details]  # each prints as noted
-    assert got[0] is got[1] and len({id(d) for d in got}) == 4
+    assert got[0] is got[1] and len({id(d) for d in got}) == 6
     # nbytes counts a shared detail once: the second record adds only its columns' share
     one = Observer()
     one.note(0.0, 0, "behaviour", (1, 0.5, 0.0))

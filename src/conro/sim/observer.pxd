@@ -5,6 +5,8 @@
 # lookup each (several a note, a few notes a module).  The records' columns stay the same
 # Python objects.
 
+cpdef _share_key(detail)
+
 cdef class Observer:
     cdef public bint frames
     cdef public bint joints

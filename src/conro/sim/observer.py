@@ -12,12 +12,26 @@ import os
 import sys
 from array import array
 from collections.abc import Iterable, Iterator
+from math import copysign
 from typing import TYPE_CHECKING, Any, cast
 
 from ..core.ports import NAMES
 
 if TYPE_CHECKING:
     from .world import World
+
+
+def _share_key(detail: Any) -> Any:
+    """What a behaviour note's detail is kept under for sharing: two details with one key
+    print alike.  (index, phase, wait) of an int and two floats: the values and each
+    float's sign (equal values of one type print alike, but for 0.0 and -0.0; a NaN equals
+    nothing and is never shared); anything else: its text (1, 1.0 and True are equal but
+    print apart).  Cheaper than the text, which formats both floats at every note."""
+    if type(detail) is tuple and len(detail) == 3:
+        index, phase, wait = detail
+        if type(index) is int and type(phase) is float and type(wait) is float:
+            return (index, phase, copysign(1.0, phase), wait, copysign(1.0, wait))
+    return repr(detail)
 
 
 def mask_letters(mask: int) -> str:
@@ -59,7 +73,7 @@ class Observer:
         self._new_what: list[int] = []
         self._kinds: list[str] = []
         self._code: dict[str, int] = {}
-        self._shared: dict[str, Any] = {}  # behaviour details kept, by their text
+        self._shared: dict[Any, Any] = {}  # behaviour details kept, by _share_key
         self.last: dict[str, float] = {}
         self.counts: dict[str, int] = {}
         # by module number: the time its behaviour starts and the behaviour's index (-1:
@@ -78,12 +92,12 @@ class Observer:
     def note(self, t: float, i: int, what: str, detail: Any) -> None:
         if what == "behaviour":
             self._started(i, t + detail[2], detail[0])
-            text = repr(detail)
-            shared = self._shared.get(text)
+            key = _share_key(detail)
+            shared = self._shared.get(key)
             if shared is not None:
                 detail = shared  # one fewer tuple and float pair kept (about 125 bytes)
             elif len(self._shared) < _SHARED_MAX:
-                self._shared[text] = detail
+                self._shared[key] = detail
         elif what == "retry":
             self.retried[detail[1]] = self.retried.get(detail[1], 0) + 1
         elif what == "topology":
