@@ -3,6 +3,7 @@ controller is a recording stand-in: which messages leave on which connectors, wi
 keys and counts, and what state the module is in afterwards.
 """
 
+from conro.core.controller import Controller
 from conro.core.messages import (
     F_HALF,
     F_SPINE,
@@ -49,8 +50,14 @@ DECODE = {
 }
 
 
-class Ctl:
-    """The controller as the negotiation sees it, recording what it is asked to do."""
+class Ctl(Controller):
+    """The controller as the negotiation sees it, recording what it is asked to do.  (A
+    Controller, so that the compiled build's negotiation can hold it: negotiation.pxd
+    types it; its own state is never set up, and its topology and settledness are plain
+    attributes here, not its prober's.)"""
+
+    topology = 0
+    settled = True
 
     def __init__(self, topo, settled=True):
         self.rng = Rng(3)
@@ -58,14 +65,14 @@ class Ctl:
         self.topology = topo
         self.settled = settled
         self.rules = hold_table(GAIT_NAMES)
-        self.sent = []  # (connector, kind, decoded payload)
+        self.outbox = []  # (connector, kind, decoded payload)
         self.started = 0
         self.stopped = 0
         self.resynced = []
 
     def send_message(self, now, c, kind, payload, out):
         assert isinstance(now, float) and isinstance(out, list)  # as the link layer needs
-        self.sent.append((c, kind, DECODE[kind](payload)))
+        self.outbox.append((c, kind, DECODE[kind](payload)))
 
     def hop_time(self, payload_bytes):
         return P.t3 + P.frame_time(payload_bytes + OVERHEAD)
@@ -82,7 +89,7 @@ class Ctl:
         self.resynced.append(start)
 
     def take(self):
-        sent, self.sent = self.sent, []
+        sent, self.outbox = self.outbox, []
         return sent
 
 

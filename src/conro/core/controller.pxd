@@ -50,3 +50,8 @@ cdef class Controller:
     cpdef link_stamp(self, now, kind, payload, transit)
     cpdef link_absent(self, now, c)
     cpdef send_message(self, now, c, kind, payload, out)
+    # what the negotiation calls back (directly: negotiation.pxd types its controller)
+    cpdef hop_time(self, payload_bytes)
+    cpdef behaviour_start(self, now, neg, out)
+    cpdef behaviour_resync(self, now, start, out)
+    cpdef behaviour_stop(self)

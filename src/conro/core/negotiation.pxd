@@ -1,18 +1,21 @@
 # Cython declarations for negotiation.py (the optional compiled build, setup.py).  The .py
 # file is the source and runs as it is on CPython and MicroPython; this only makes the
 # negotiation an extension type, whose attributes are C fields (each a slot descriptor's
-# lookup on a Python class) and whose methods call one another directly.  Python objects:
-# `ctl` (tests drive it with a stand-in for the controller), the task, the keys, the
+# lookup on a Python class) and whose methods call one another directly.  `ctl` is the
+# Controller (a cycle of cimports, as the link's), so that its calls back (a message to
+# send, the behaviour to start) are C calls; a test's stand-in subclasses it.  Python
+# objects: the task, the keys, the
 # counts, the roles, the sync token.  C fields: the lead and the time reference (doubles:
 # a float object of its own each, per module, otherwise; they are only ever floats), what
 # is known of the neighbours (four C bytes: a bytearray of its own otherwise), and the
 # numbers that fit the frames' fields: the newest epoch and generation heard, total,
 # depth, axial, masks, flags, gait, state, parent (160 bytes a module instead of 240).
 
+from conro.core.controller cimport Controller
 from conro.core.messages cimport encode_echo, encode_explore, encode_start, encode_sync
 
 cdef class Negotiation:
-    cdef public object ctl
+    cdef public Controller ctl
     cdef public object task
     cdef public object key
     cdef public object acc

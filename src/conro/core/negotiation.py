@@ -275,10 +275,11 @@ class Negotiation:
         self.found = None
         self.state = ACTIVE
         if mine:
-            send = self.ctl.send_message
+            ctl = self.ctl
             for c in range(4):
                 if mine >> c & 1:
-                    send(now, c, K_EXPLORE, encode_explore(task, key, self._info(c)), out)
+                    msg = encode_explore(task, key, self._info(c))
+                    ctl.send_message(now, c, K_EXPLORE, msg, out)
         self._check(now, out)
 
     # -- messages ----------------------------------------------------------------------
