@@ -75,7 +75,8 @@ def write_scenario(folder, n, at, until, fmt, seed=1):
 
 def write_apart(folder, n, at, until, fmt):
     """write_scenario in a process of its own: a child's peak resident size counts its
-    parent's at the fork, and this one's would stay that of the biggest tree it wrote."""
+    parent's at the fork, and this one's would stay that of the biggest tree it wrote
+    (as it would that of the biggest result it read: summary_of)."""
     code = (
         "import sys; sys.path.insert(0, sys.argv[1]); from scale import write_scenario; "
         "print(write_scenario(sys.argv[2], int(sys.argv[3]), float(sys.argv[4]), "
@@ -150,6 +151,20 @@ def child(scenario, result, stats, profile=None):
     return code
 
 
+def summary_of(result):
+    """The result file's message count and components, read by a process of its own: the
+    next child forked from this one would count the big file's parse in its peak memory."""
+    code = (
+        "import json, sys; r = json.load(open(sys.argv[1])); "
+        "print(json.dumps({'messages': r['messages']['total'], "
+        "'components': [c for e in r['epochs'] for c in e['components']]}))"
+    )
+    out = subprocess.run([sys.executable, "-c", code, str(result)], capture_output=True, text=True)
+    if out.returncode != 0:
+        raise RuntimeError(f"reading {result.name}: {out.stderr.strip()[-300:]}")
+    return json.loads(out.stdout)
+
+
 def one(path, n, at, profile=None):
     """Run the CLI on one scenario file in a fresh process; a dict of figures."""
     folder = path.parent
@@ -168,8 +183,8 @@ def one(path, n, at, profile=None):
     if proc.returncode != 0:
         raise RuntimeError(f"exit {proc.returncode}: {err.strip()[-300:]}")
     s = json.loads(stats.read_text())
-    r = json.loads(result.read_text())
-    comps = [c for e in r["epochs"] for c in e["components"]]
+    r = summary_of(result)
+    comps = r["components"]
     ok = len(comps) == 1 and comps[0]["converged_at"] is not None and comps[0]["gait"]
     return {
         "n": n,
@@ -186,7 +201,7 @@ def one(path, n, at, profile=None):
         "pulses": s["pulses"],
         "rss_after_load_kib": s["rss_after_load_kib"],
         "rss_kib": usage.ru_maxrss,
-        "messages": r["messages"]["total"],
+        "messages": r["messages"],
         "kib_per_module": usage.ru_maxrss / n,  # ru_maxrss is in KiB on Linux
         "ok": bool(ok),
         "agreed_at": comps[0]["converged_at"] if ok else None,
