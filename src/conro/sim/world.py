@@ -469,7 +469,11 @@ class World:
                     if more:
                         self._do(j, t, more)
         finally:
-            del edges[:k]  # (all of them, unless an exception cut the delivery short)
+            # (all of them, unless an exception cut the delivery short)
+            if k == len(edges):
+                edges.clear()
+            else:
+                del edges[:k]
             self._draining = False
 
     def _pulse(self, i: int, t: float, mask: int, sigs: Sequence[int]) -> None:
