@@ -134,6 +134,16 @@ def test_the_dispatch_tables_are_what_the_transitions_compile_to():
     assert P.CELLS[P.INACTIVE * len(P.EVENT_NAMES) + P.RESIGNED] is None
 
 
+def test_the_probing_table_numbers_each_of_its_actions_once():
+    # Prober._act goes by these numbers (C constants in the compiled build, probing.pxd):
+    # every action of the table has one, and its method.
+    assert sorted(P.ACTION_NAMES) == sorted({row[2] for row in P.TRANSITIONS})
+    for name in P.ACTION_NAMES:
+        assert callable(getattr(P.Prober, "_" + name))
+    cell = P.CELLS[P.ACTIVE * len(P.EVENT_NAMES) + P.SILENT]
+    assert P.ACTION_NAMES[cell] == "suspect"
+
+
 def test_the_link_table_numbers_each_of_its_guards_and_actions_once():
     # Link._act and Link._guard go by these numbers (C constants in the compiled build,
     # link.pxd): every action and guard of the table has one, and each has its method.

@@ -14,6 +14,10 @@
 cimport cython
 from conro.core.params cimport LinkParams
 
+# The table's action numbers, compared at every step: C constants (not module attributes
+# in this build: ACTION_NAMES' order is what outside readers go by)
+cdef long A_NOTHING, A_APPEAR, A_SUSPECT, A_CONFIRM, A_VANISH, A_FORGET, A_SWAPPED
+
 # What a new prober's evidence and signatures heard start as: C arrays, copied by memcpy
 # (NEVER and NO_SIG: probing.py)
 cdef double _NO_EVIDENCE[8]
@@ -54,11 +58,20 @@ cdef class Prober:
     @cython.locals(seen=cython.long, mask=cython.long, topo=cython.long, c=cython.long,
                    limit=cython.double, fresh=cython.double, ev=cython.p_double)
     cpdef tick(self, double now, long busy)
-    @cython.locals(before=cython.long, swapped=cython.long, c=cython.long)
     cpdef rest(self)
+    @cython.locals(before=cython.long, swapped=cython.long, c=cython.long)
     cpdef check(self, now, long seen, out)
     @cython.locals(bit=cython.long, state=cython.long)
     cpdef _step(self, now, long c, long event, out)
+    # the table's actions, by number (_act) and directly
+    cpdef _act(self, long action, now, long c)
+    cpdef _nothing(self, now, long c)
+    cpdef _appear(self, now, long c)
+    cpdef _suspect(self, now, long c)
+    cpdef _confirm(self, now, long c)
+    cpdef _forget(self, now, long c)
+    cpdef _vanish(self, now, long c)
+    cpdef _swapped(self, now, long c)
     cpdef _reestimate(self, now)
 
 # the shared tuples a prober hands out (a C call each: a new prober, a tick)

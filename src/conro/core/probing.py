@@ -289,7 +289,26 @@ class Prober:
             self.illegal += 1
             out.append((NOTE, "illegal", ("probing", c, state, event)))
             return
-        action(self, now, c)
+        self._act(action, now, c)
+
+    def _act(self, action, now, c):
+        """The action numbered `action` (its index in ACTION_NAMES).  The table holds
+        numbers, not the methods: the compiled build calls each method directly, where a
+        method taken from the table would be a Python call (most frequent first)."""
+        if action == A_NOTHING:
+            return
+        if action == A_APPEAR:
+            self._appear(now, c)
+        elif action == A_SUSPECT:
+            self._suspect(now, c)
+        elif action == A_CONFIRM:
+            self._confirm(now, c)
+        elif action == A_VANISH:
+            self._vanish(now, c)
+        elif action == A_FORGET:
+            self._forget(now, c)
+        else:  # A_SWAPPED
+            self._swapped(now, c)
 
     def _nothing(self, now, c):
         """Row action: the event changes nothing in this state."""
@@ -373,12 +392,23 @@ def _tick_timer(tick):
 _EVENTS = len(EVENT_NAMES)
 
 
+# The table's actions by number (Prober._act goes by these).
+ACTION_NAMES = ("nothing", "appear", "suspect", "confirm", "vanish", "forget", "swapped")
+A_NOTHING = 0
+A_APPEAR = 1
+A_SUSPECT = 2
+A_CONFIRM = 3
+A_VANISH = 4
+A_FORGET = 5
+A_SWAPPED = 6
+
+
 def _compile():
-    """TRANSITIONS as a flat tuple indexed by state * events + event: the action (or None:
-    illegal)."""
+    """TRANSITIONS as a flat tuple indexed by state * events + event: the action's number
+    (or None: illegal)."""
     cells = [None] * (len(STATE_NAMES) * _EVENTS)
     for state, event, action, _ in TRANSITIONS:
-        cells[state * _EVENTS + event] = getattr(Prober, "_" + action)
+        cells[state * _EVENTS + event] = ACTION_NAMES.index(action)
     return tuple(cells)
 
 
