@@ -73,21 +73,27 @@ def write_scenario(folder, n, at, until, fmt, seed=1):
     return path
 
 
+def apart(code, *args):
+    """`python -c code args...` in a process of its own, its standard output: a child's
+    peak resident size counts its parent's at the fork, and this process's would stay
+    that of the biggest tree it wrote or the biggest result it read."""
+    out = subprocess.run(
+        [sys.executable, "-c", code, *map(str, args)], capture_output=True, text=True
+    )
+    if out.returncode != 0:
+        raise RuntimeError(out.stderr.strip()[-300:])
+    return out.stdout
+
+
 def write_apart(folder, n, at, until, fmt):
-    """write_scenario in a process of its own: a child's peak resident size counts its
-    parent's at the fork, and this one's would stay that of the biggest tree it wrote
-    (as it would that of the biggest result it read: summary_of)."""
+    """write_scenario, apart."""
     code = (
         "import sys; sys.path.insert(0, sys.argv[1]); from scale import write_scenario; "
         "print(write_scenario(sys.argv[2], int(sys.argv[3]), float(sys.argv[4]), "
         "float(sys.argv[5]), sys.argv[6]))"
     )
-    here = str(Path(__file__).resolve().parent)
-    args = [here, str(folder), str(n), repr(at), repr(until), fmt]
-    out = subprocess.run([sys.executable, "-c", code, *args], capture_output=True, text=True)
-    if out.returncode != 0:
-        raise SystemExit(f"writing the {n}-module scenario failed: {out.stderr.strip()[-300:]}")
-    return Path(out.stdout.strip())
+    here = Path(__file__).resolve().parent
+    return Path(apart(code, here, folder, n, repr(at), repr(until), fmt).strip())
 
 
 def child(scenario, result, stats, profile=None):
@@ -152,17 +158,13 @@ def child(scenario, result, stats, profile=None):
 
 
 def summary_of(result):
-    """The result file's message count and components, read by a process of its own: the
-    next child forked from this one would count the big file's parse in its peak memory."""
+    """The result file's message count and components, read apart."""
     code = (
         "import json, sys; r = json.load(open(sys.argv[1])); "
         "print(json.dumps({'messages': r['messages']['total'], "
         "'components': [c for e in r['epochs'] for c in e['components']]}))"
     )
-    out = subprocess.run([sys.executable, "-c", code, str(result)], capture_output=True, text=True)
-    if out.returncode != 0:
-        raise RuntimeError(f"reading {result.name}: {out.stderr.strip()[-300:]}")
-    return json.loads(out.stdout)
+    return json.loads(apart(code, result))
 
 
 def one(path, n, at, profile=None):

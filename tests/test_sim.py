@@ -115,3 +115,27 @@ def test_events_enter_the_heap_only_through_engine_at():
         if "heappush" in p.read_text() or "eng.seq" in p.read_text()
     ]
     assert pushes == ["sim/engine.py"]
+
+
+def test_an_edge_whose_delivery_raises_leaves_the_undelivered_ones_queued():
+    """The handshake edges of an instant wait in a queue until the event's actions are
+    carried out; if a controller raises on one, that edge is spent and the ones after it
+    stay queued (the world is not left believing it is still draining)."""
+    from conro.core.controller import Controller
+
+    class Raising(Controller):
+        def on_line(self, now, c, level):
+            raise RuntimeError("on_line")
+
+    world = make_world("snake:3")
+    j = world.index["m2"]
+    world.ctl[j] = Raising(1, LinkParams())
+    first, second = (j * 4 + F, 1), (world.index["m3"] * 4 + F, 1)
+    world._edges.extend([first, second])
+    try:
+        world._drain(0.0)
+    except RuntimeError:
+        pass
+    else:
+        raise AssertionError("the raising controller was not reached")
+    assert world._edges == [second] and not world._draining
