@@ -11,7 +11,7 @@ MPY_PKG := @micropython/micropython-webassembly-pyscript@1.27.0
 MPY     := .mpy/node_modules/@micropython/micropython-webassembly-pyscript/micropython.mjs
 # The compiled build's sources: its extension modules are rebuilt in place (only what
 # changed) when one of them is newer, so that the tests never import a stale one.
-EXT_SRC := setup.py $(wildcard src/conro/core/*.py src/conro/core/*.pxd src/conro/sim/*.py src/conro/sim/*.pxd)
+EXT_SRC := setup.py $(wildcard src/conro/core/*.py src/conro/core/*.pxd src/conro/sim/*.py src/conro/sim/*.pxd src/conro/sim/*.pyx)
 EXT     := $(VENV)/.compiled
 # `make test-pure`: the same suite on a second install, built without the compiler step.
 PURE    := .venv-pure

@@ -32,6 +32,11 @@ from conro import COMPILABLE  # noqa: E402
 
 MODULES = list(COMPILABLE)
 
+# Written in Cython itself (C memory calls, no pure-Python counterpart: hugepages.py imports
+# it where it was built and does without it elsewhere): the object allocator's arenas on
+# huge pages (docs/performance.md, section 15).
+NATIVE = {"conro.sim._hugepages": "src/conro/sim/_hugepages.pyx"}
+
 # Results must be the same bytes as the pure path's: Python's semantics for division,
 # modulo and indexing (Cython's defaults, spelled out), annotations not read as C types
 # (a `t: float` would become a C double and turn an int argument into a float), and no
@@ -68,7 +73,7 @@ class OptionalBuildExt(build_ext):
         """Remove the in-place builds of the modules this build left pure: an older build
         of a module left in the source tree would be imported instead of its source."""
         built = {ext.name for ext in self.extensions}
-        for name in MODULES:
+        for name in [*MODULES, *NATIVE]:
             path = self.get_ext_fullpath(name)
             if name not in built and os.path.exists(path):
                 os.remove(path)
@@ -102,6 +107,7 @@ def _extensions() -> list[Extension]:
         )
         for name in MODULES
     ]
+    exts += [Extension(name, [path], extra_compile_args=CFLAGS) for name, path in NATIVE.items()]
     try:
         return list(
             cythonize(

@@ -1,0 +1,126 @@
+"""The object allocator's arenas on huge pages (sim/hugepages.py, sim/_hugepages.pyx): in
+a process of its own each time (the allocator is the whole process's).  Where the kernel
+offers transparent huge pages and the extension is built, the arenas are backed by them,
+arenas given back are used again, arenas from before the install go back to the system,
+and a run's result is the same bytes with and without.  The compiled CI pass must have
+the extension (it is built with the others); the pure one must not."""
+
+import os
+import subprocess
+import sys
+from importlib.util import find_spec
+from pathlib import Path
+
+import pytest
+
+from conro.sim import hugepages
+
+ROOT = Path(__file__).resolve().parent.parent
+PURE = os.environ.get("CONRO_PURE") == "1"
+CI = os.environ.get("CI") == "true"
+BUILT = find_spec("conro.sim._hugepages") is not None
+THP = hugepages.thp_mode() in ("always", "madvise")
+
+needs_pages = pytest.mark.skipif(
+    not (BUILT and THP), reason="no _hugepages extension or no transparent huge pages here"
+)
+
+
+def _child(code, **env):
+    run = subprocess.run(
+        [sys.executable, "-c", code],
+        capture_output=True,
+        text=True,
+        env={**os.environ, **env},
+        timeout=120,
+    )
+    assert run.returncode == 0, run.stderr[-2000:]
+    return run.stdout.split()
+
+
+# Reads the process's huge-page and resident kilobytes (smaps_rollup).
+MEASURE = r"""
+import re
+def kb(field):
+    text = open('/proc/self/smaps_rollup').read()
+    return int(re.search(field + r':\s+(\d+) kB', text).group(1))
+"""
+
+
+def test_the_build_is_the_one_ci_says():
+    if CI and PURE:
+        assert not BUILT
+    elif CI:
+        assert BUILT
+
+
+def test_thp_mode_reads_the_kernel_setting(tmp_path):
+    path = tmp_path / "enabled"
+    path.write_text("always [madvise] never\n")
+    assert hugepages.thp_mode(str(path)) == "madvise"
+    path.write_text("[never]\n")
+    assert hugepages.thp_mode(str(path)) == "never"
+    assert hugepages.thp_mode(str(tmp_path / "absent")) == ""
+
+
+def test_nothing_is_installed_without_the_extension_or_when_switched_off():
+    code = "from conro.sim import hugepages; print(hugepages.install(), hugepages.installed())"
+    assert _child(code, CONRO_HUGEPAGES="0") == ["False", "False"]
+    if not (BUILT and THP):
+        assert _child(code) == ["False", "False"]
+
+
+@needs_pages
+def test_arenas_come_on_huge_pages_and_freed_ones_are_used_again():
+    code = MEASURE + (
+        "from conro.sim import hugepages, _hugepages\n"
+        "print(hugepages.install(), hugepages.install(), hugepages.installed())\n"
+        "before = kb('AnonHugePages')\n"
+        "objs = [(i, i + 1) for i in range(2_000_000)]\n"  # about 130 MB of small objects
+        "regions, arenas, size = _hugepages.stats()\n"
+        "print(kb('AnonHugePages') - before > 50_000, regions >= 2, size)\n"
+        "del objs\n"
+        "freed = _hugepages.stats()[1]\n"
+        "objs = [(i, i + 2) for i in range(2_000_000)]\n"
+        "again = _hugepages.stats()\n"
+        "print(freed < arenas, again[0] == regions, sum(b for a, b in objs[:3]))\n"
+    )
+    out = _child(code)
+    assert out[:3] == ["True", "False", "True"]  # the second install does nothing
+    assert out[3:5] == ["True", "True"]  # huge pages back the arenas, from regions
+    assert int(out[5]) > 0
+    # the arenas given back are the ones the next objects take: no region more
+    assert out[6:] == ["True", "True", "9"]
+
+
+@needs_pages
+def test_arenas_from_before_the_install_go_back_to_the_system():
+    code = MEASURE + (
+        "objs = [(i, i + 1) for i in range(2_000_000)]\n"  # arenas of the usual allocator
+        "from conro.sim import hugepages\n"
+        "hugepages.install()\n"
+        "full = kb('Rss')\n"
+        "del objs\n"
+        "print(full - kb('Rss') > 50_000)\n"
+    )
+    assert _child(code) == ["True"]
+
+
+@needs_pages
+def test_a_run_is_the_same_bytes_with_and_without_huge_pages(tmp_path):
+    scenario = ROOT / "scenarios" / "snake-cut.yaml"
+    outs = []
+    for flag in ("1", "0"):
+        out = tmp_path / f"result-{flag}.json"
+        trace = tmp_path / f"trace-{flag}.jsonl"
+        argv = ["run", str(scenario), "--out", str(out), "--trace", str(trace)]
+        code = (
+            "from conro.cli.main import entry; from conro.sim import hugepages\n"
+            f"code = entry({argv!r})\n"
+            "print(code, hugepages.installed())"
+        )
+        # (the last two words: the command prints its summary first)
+        got = _child(code, CONRO_HUGEPAGES=flag)[-2:]
+        assert got == ["0", "True" if flag == "1" else "False"]
+        outs.append((out.read_bytes(), trace.read_bytes()))
+    assert outs[0] == outs[1]
