@@ -34,7 +34,7 @@ MODULES = list(COMPILABLE)
 
 # Written in Cython itself (C memory calls, no pure-Python counterpart: hugepages.py imports
 # it where it was built and does without it elsewhere): the object allocator's arenas on
-# huge pages (docs/performance.md, section 15).
+# huge pages (docs/performance.md, section 14).
 NATIVE = {"conro.sim._hugepages": "src/conro/sim/_hugepages.pyx"}
 
 # Results must be the same bytes as the pure path's: Python's semantics for division,

@@ -158,11 +158,15 @@ def child(scenario, result, stats, profile=None):
 
 
 def summary_of(result):
-    """The result file's message count and components, read apart."""
+    """The result file's message count and its components' agreement, read apart: and
+    only those parts passed back (a million-module component's member list, parsed here,
+    would leave this process hundreds of MB big, which the next child's peak resident
+    size counts: Linux carries the high-water mark over the exec)."""
     code = (
         "import json, sys; r = json.load(open(sys.argv[1])); "
         "print(json.dumps({'messages': r['messages']['total'], "
-        "'components': [c for e in r['epochs'] for c in e['components']]}))"
+        "'components': [{'converged_at': c['converged_at'], 'gait': c['gait']} "
+        "for e in r['epochs'] for c in e['components']]}))"
     )
     return json.loads(apart(code, result))
 

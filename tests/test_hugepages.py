@@ -71,26 +71,41 @@ def test_nothing_is_installed_without_the_extension_or_when_switched_off():
 
 
 @needs_pages
+def test_conro_run_installs_it_for_big_robots_only():
+    code = (
+        "from conro.sim import hugepages\n"
+        "print(hugepages.install_for(hugepages.BIG - 1), hugepages.installed(),"
+        " hugepages.install_for(hugepages.BIG), hugepages.installed())"
+    )
+    assert _child(code) == ["False", "False", "True", "True"]
+    assert _child(code, CONRO_HUGEPAGES="0") == ["False", "False", "False", "False"]
+    forced = "from conro.sim import hugepages; print(hugepages.install_for(1))"
+    assert _child(forced, CONRO_HUGEPAGES="1") == ["True"]
+
+
+@needs_pages
 def test_arenas_come_on_huge_pages_and_freed_ones_are_used_again():
     code = MEASURE + (
         "from conro.sim import hugepages, _hugepages\n"
         "print(hugepages.install(), hugepages.install(), hugepages.installed())\n"
         "before = kb('AnonHugePages')\n"
         "objs = [(i, i + 1) for i in range(2_000_000)]\n"  # about 130 MB of small objects
-        "regions, arenas, size = _hugepages.stats()\n"
+        "regions, arenas, kept, size = _hugepages.stats()\n"
         "print(kb('AnonHugePages') - before > 50_000, regions >= 2, size)\n"
         "del objs\n"
-        "freed = _hugepages.stats()[1]\n"
+        "in_use = _hugepages.stats()[1]\n"
+        "print(_hugepages.stats()[2] > 0)\n"
         "objs = [(i, i + 2) for i in range(2_000_000)]\n"
         "again = _hugepages.stats()\n"
-        "print(freed < arenas, again[0] == regions, sum(b for a, b in objs[:3]))\n"
+        "print(in_use < arenas, again[0] == regions, sum(b for a, b in objs[:3]))\n"
     )
     out = _child(code)
     assert out[:3] == ["True", "False", "True"]  # the second install does nothing
     assert out[3:5] == ["True", "True"]  # huge pages back the arenas, from regions
     assert int(out[5]) > 0
     # the arenas given back are the ones the next objects take: no region more
-    assert out[6:] == ["True", "True", "9"]
+    assert out[6] == "True"  # what the objects' arenas were is kept for the next ones
+    assert out[7:] == ["True", "True", "9"]
 
 
 @needs_pages
@@ -110,7 +125,8 @@ def test_arenas_from_before_the_install_go_back_to_the_system():
 def test_a_run_is_the_same_bytes_with_and_without_huge_pages(tmp_path):
     scenario = ROOT / "scenarios" / "snake-cut.yaml"
     outs = []
-    for flag in ("1", "0"):
+    # forced on; off; and by the robot's size (this one is small: off)
+    for flag in ("1", "0", ""):
         out = tmp_path / f"result-{flag}.json"
         trace = tmp_path / f"trace-{flag}.jsonl"
         argv = ["run", str(scenario), "--out", str(out), "--trace", str(trace)]
@@ -123,4 +139,4 @@ def test_a_run_is_the_same_bytes_with_and_without_huge_pages(tmp_path):
         got = _child(code, CONRO_HUGEPAGES=flag)[-2:]
         assert got == ["0", "True" if flag == "1" else "False"]
         outs.append((out.read_bytes(), trace.read_bytes()))
-    assert outs[0] == outs[1]
+    assert outs[0] == outs[1] == outs[2]

@@ -13,7 +13,6 @@ from collections.abc import Callable, Sequence
 
 from conro import __version__, build
 from conro.cli.errors import UsageError, report
-from conro.sim import hugepages
 
 DEMO_OUT = "conro-demo"
 EPILOG = """examples:
@@ -52,8 +51,7 @@ def build_parser() -> argparse.ArgumentParser:
         epilog=EPILOG,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    version = f"conro {__version__}, {build()}{_pages()}"
-    parser.add_argument("--version", action="version", version=version)
+    parser.add_argument("--version", action="version", version=f"conro {__version__}, {build()}")
     commands = parser.add_subparsers(dest="command", metavar="COMMAND")
 
     p = commands.add_parser("run", help="run a scenario file (simulator or physics)")
@@ -154,19 +152,13 @@ def main(argv: Sequence[str] | None = None) -> int:
         return report(str(e))
 
 
-def _pages() -> str:
-    return ", objects on huge pages" if hugepages.installed() else ""
-
-
 def entry(argv: Sequence[str] | None = None) -> int:
-    """The `conro` command itself: the objects on huge pages where they can be
-    (sim/hugepages.py), main(), then an exit that does not tear down the run.
+    """The `conro` command itself: main(), then an exit that does not tear down the run.
     What is left when the process ends (a big robot's world: millions of objects, tied
     to its observer in a cycle) is handed to the collector's permanent generation, which
     the interpreter's last collection skips: it would traverse it all (2.6 s at 100,000
     modules, 9 s at 300,000) only for the process to end.  Callers of main() in a
     process that goes on keep the collector as it was."""
-    hugepages.install()  # first: the run's objects on huge pages (sim/hugepages.py)
     code = main(argv)
     gc.freeze()
     return code

@@ -23,6 +23,7 @@ from conro.physics.errors import PhysicsError, RenderError
 from conro.present.names import module_list
 from conro.present.words import PLAN_RECORDS, expectation, plans
 from conro.scenario import Result, ScenarioError, load_scenario, run_scenario
+from conro.sim import hugepages
 
 if TYPE_CHECKING:
     from conro.physics.world import PhysicsWorld
@@ -103,6 +104,8 @@ def run(args: argparse.Namespace) -> int:
         loaded = load_scenario(args.scenario)  # refuse bad input before anything runs
     except ScenarioError as e:
         raise UsageError(str(e)) from None
+    # A big robot's objects on huge pages (before the world is built: sim/hugepages.py)
+    hugepages.install_for(len(loaded.robot.modules))
     console = Console()
     with progress_bar(console, "physics" if args.physics or args.video else "simulating") as bar:
         try:

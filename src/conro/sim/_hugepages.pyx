@@ -125,13 +125,14 @@ def installed():
 
 
 def stats():
-    """(regions mapped, arenas handed out of them and not given back, arena size)."""
-    cdef long out = 0
+    """(regions mapped, arenas of theirs in use, arenas given back and kept for reuse,
+    arena size)."""
+    cdef long cut = 0
     cdef void* p = _freed
     cdef long kept = 0
     while p != NULL:
         kept += 1
         p = (<void**>p)[0]
     if _size:
-        out = (_nregions * (REGION // _size)) - (<long>(_end - _next) // <long>_size) - kept
-    return (_nregions, out, _size)
+        cut = (_nregions * (REGION // _size)) - (<long>(_end - _next) // <long>_size)
+    return (_nregions, cut - kept, kept, _size)
