@@ -27,8 +27,12 @@ needs_pages = pytest.mark.skipif(
 
 
 def _child(code, **env):
+    return _child_args(code, [], **env)
+
+
+def _child_args(code, args, **env):
     run = subprocess.run(
-        [sys.executable, "-c", code],
+        [sys.executable, "-c", code, *args],
         capture_output=True,
         text=True,
         env={**os.environ, **env},
@@ -71,23 +75,30 @@ def test_nothing_is_installed_without_the_extension_or_when_switched_off():
 
 
 @needs_pages
-def test_conro_run_installs_it_for_big_robots_only():
+def test_conro_run_puts_big_robots_on_huge_pages_only(tmp_path):
+    small, big = tmp_path / "small.yaml", tmp_path / "big.yaml"
+    small.write_text("name: x\n")
+    with open(big, "wb") as f:
+        f.truncate(hugepages.BIG_FILE)  # (sparse: only its size is read)
     code = (
-        "from conro.sim import hugepages\n"
-        "print(hugepages.install_for(hugepages.BIG - 1), hugepages.installed(),"
-        " hugepages.install_for(hugepages.BIG), hugepages.installed())"
+        "import sys; from conro.sim import hugepages as h\n"
+        "print(h.install_for_file(sys.argv[1]), h.install_for(h.BIG - 1), h.installed(),"
+        " h.install_for_file(sys.argv[2]), h.installed())\n"
     )
-    assert _child(code) == ["False", "False", "True", "True"]
-    assert _child(code, CONRO_HUGEPAGES="0") == ["False", "False", "False", "False"]
-    forced = "from conro.sim import hugepages; print(hugepages.install_for(1))"
-    assert _child(forced, CONRO_HUGEPAGES="1") == ["True"]
+    files = [str(small), str(big)]
+    # a small file and a robot just under BIG: not yet; the big file: from now on
+    assert _child_args(code, files) == ["False", "False", "False", "True", "True"]
+    assert _child_args(code, files, CONRO_HUGEPAGES="0") == ["False"] * 5
+    assert _child_args(code, files, CONRO_HUGEPAGES="1") == ["True"] * 5
+    by_size = "from conro.sim import hugepages as h; print(h.install_for(h.BIG), h.installed())"
+    assert _child(by_size) == ["True", "True"]
 
 
 @needs_pages
 def test_arenas_come_on_huge_pages_and_freed_ones_are_used_again():
     code = MEASURE + (
         "from conro.sim import hugepages, _hugepages\n"
-        "print(hugepages.install(), hugepages.install(), hugepages.installed())\n"
+        "print(hugepages.install_for(hugepages.BIG), hugepages.install(), hugepages.installed())\n"
         "before = kb('AnonHugePages')\n"
         "objs = [(i, i + 1) for i in range(2_000_000)]\n"  # about 130 MB of small objects
         "regions, arenas, kept, size = _hugepages.stats()\n"
@@ -103,9 +114,40 @@ def test_arenas_come_on_huge_pages_and_freed_ones_are_used_again():
     assert out[:3] == ["True", "False", "True"]  # the second install does nothing
     assert out[3:5] == ["True", "True"]  # huge pages back the arenas, from regions
     assert int(out[5]) > 0
-    # the arenas given back are the ones the next objects take: no region more
-    assert out[6] == "True"  # what the objects' arenas were is kept for the next ones
+    assert out[6] == "True"  # the arenas given back are kept for the next ones
+    # and the next objects take them: no region more
     assert out[7:] == ["True", "True", "9"]
+
+
+@needs_pages
+def test_before_huge_pages_the_arenas_given_back_return_their_memory():
+    code = MEASURE + (
+        "from conro.sim import hugepages, _hugepages\n"
+        "print(hugepages.install(), hugepages.installed())\n"
+        "objs = [(i, i + 1) for i in range(2_000_000)]\n"
+        "full = kb('Rss')\n"
+        "print(_hugepages.stats()[0] >= 2, kb('AnonHugePages'))\n"
+        "del objs\n"
+        "print(full - kb('Rss') > 50_000, _hugepages.stats()[2] > 0)\n"
+    )
+    assert _child(code) == ["True", "False", "True", "0", "True", "True"]
+
+
+@needs_pages
+def test_huge_pages_collapse_the_arenas_in_use():
+    code = MEASURE + (
+        "from conro.sim import hugepages, _hugepages\n"
+        "hugepages.install()\n"
+        "objs = [(i, i + 1) for i in range(2_000_000)]\n"
+        "before = kb('AnonHugePages')\n"
+        "done = _hugepages.huge()\n"
+        "print(done, kb('AnonHugePages') - before > 50_000, _hugepages.huge())\n"
+    )
+    done, grew, again = _child(code)
+    assert again == "-1"  # once
+    if int(done) == 0:
+        pytest.skip("this kernel cannot collapse pages (MADV_COLLAPSE: Linux 6.1 and later)")
+    assert int(done) > 100_000_000 and grew == "True"
 
 
 @needs_pages
@@ -113,7 +155,7 @@ def test_arenas_from_before_the_install_go_back_to_the_system():
     code = MEASURE + (
         "objs = [(i, i + 1) for i in range(2_000_000)]\n"  # arenas of the usual allocator
         "from conro.sim import hugepages\n"
-        "hugepages.install()\n"
+        "hugepages.install_for(hugepages.BIG)\n"
         "full = kb('Rss')\n"
         "del objs\n"
         "print(full - kb('Rss') > 50_000)\n"

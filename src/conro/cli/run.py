@@ -100,11 +100,13 @@ def run(args: argparse.Namespace) -> int:
     _check_outputs(args)
     if not Path(args.scenario).exists() and shipped(args.scenario) is not None:
         args.scenario = str(shipped(args.scenario))  # a shipped scenario, by its name
+    # A big robot's objects on huge pages (sim/hugepages.py): from the start if its file
+    # is big, else once its size is read, before the world is built
+    hugepages.install_for_file(args.scenario)
     try:
         loaded = load_scenario(args.scenario)  # refuse bad input before anything runs
     except ScenarioError as e:
         raise UsageError(str(e)) from None
-    # A big robot's objects on huge pages (before the world is built: sim/hugepages.py)
     hugepages.install_for(len(loaded.robot.modules))
     console = Console()
     with progress_bar(console, "physics" if args.physics or args.video else "simulating") as bar:

@@ -5,18 +5,23 @@ hugepages.py, which is what to import.
 CPython's small-object allocator takes its memory from the system an arena (1 MiB) at a
 time, by mmap, on 4 KiB pages.  A big robot's state is a few objects a module scattered
 over those arenas (1.5 GB at 1,000,000 modules), and every event touches a module's
-objects anywhere in them: most first touches miss the TLB too.  Here the arenas are cut
-from regions of REGION bytes, aligned to a huge page (2 MiB) and advised MADV_HUGEPAGE,
-so that the kernel backs them with huge pages.  An arena pymalloc frees is kept for its
-next one (the region stays mapped: a process's peak memory is what it is either way); an
-arena it frees that is not ours (allocated before install) goes back to the allocator it
-came from."""
+objects anywhere in them: most first touches miss the TLB too.  From install() on, the
+arenas are cut from regions of REGION bytes aligned to a huge page (2 MiB), on ordinary
+pages still: an arena pymalloc gives back is emptied (MADV_DONTNEED: its memory goes back
+to the system, as pymalloc's munmap would) and kept for its next one.  huge() then turns
+them to huge pages: every region advised MADV_HUGEPAGE, what is in use collapsed into
+huge pages at once (MADV_COLLAPSE, Linux 6.1 and later), and from then on arenas given
+back are kept whole (emptying half a huge page would split it).  The two steps because
+the objects that matter (a big robot's world) are made after the scenario is read, in the
+arenas its reading left: so the allocator must be ours from the start, and the pages
+made huge once the robot's size is known.  An arena pymalloc gives back that is not ours
+(allocated before install) goes back to the allocator it came from."""
 
 cdef extern from "sys/mman.h":
     void* mmap(void* addr, size_t length, int prot, int flags, int fd, long offset) nogil
     int munmap(void* addr, size_t length) nogil
     int madvise(void* addr, size_t length, int advice) nogil
-    int PROT_READ, PROT_WRITE, MAP_PRIVATE, MAP_ANONYMOUS, MADV_HUGEPAGE
+    int PROT_READ, PROT_WRITE, MAP_PRIVATE, MAP_ANONYMOUS, MADV_HUGEPAGE, MADV_DONTNEED
     void* MAP_FAILED
 
 cdef extern from "Python.h":
@@ -33,6 +38,7 @@ cdef enum:
     HUGE = 2 << 20  # a huge page
     REGION = 64 << 20  # the memory asked of the system at a time: 32 huge pages
     MAX_REGIONS = 4096  # 256 GiB of arenas; beyond, the usual allocator's
+    MADV_COLLAPSE = 25  # (Linux 6.1; older C headers do not name it)
 
 cdef PyObjectArenaAllocator _old  # the allocator before install: foreign arenas, fallback
 cdef size_t _size = 0  # the arenas' size (pymalloc asks for one size only)
@@ -42,6 +48,7 @@ cdef void* _freed = NULL  # arenas of ours pymalloc gave back: a list through th
 cdef char* _regions[MAX_REGIONS]
 cdef int _nregions = 0
 cdef bint _installed = False
+cdef bint _huge = False  # huge() was called
 
 
 cdef char* _region() noexcept nogil:
@@ -56,7 +63,8 @@ cdef char* _region() noexcept nogil:
         munmap(raw, head)
     munmap(raw + head + REGION, HUGE - head)
     raw += head
-    madvise(raw, REGION, MADV_HUGEPAGE)  # (advice: without it, the arenas work as before)
+    if _huge:
+        madvise(raw, REGION, MADV_HUGEPAGE)  # (advice: without it, arenas work as before)
     return raw
 
 
@@ -98,6 +106,8 @@ cdef bint _ours(char* p) noexcept nogil:
 cdef void _free(void* ctx, void* ptr, size_t size) noexcept nogil:
     global _freed
     if size == _size and _ours(<char*>ptr):
+        if not _huge:
+            madvise(ptr, size, MADV_DONTNEED)  # its memory back to the system
         (<void**>ptr)[0] = _freed
         _freed = ptr
     else:
@@ -119,9 +129,34 @@ def install():
     return True
 
 
+def huge():
+    """Huge pages for the arenas from now on, and for those in use now (collapsed):
+    how many bytes were collapsed (0 where the kernel cannot), or -1 if already done or
+    not installed."""
+    global _huge
+    cdef int k
+    cdef size_t used
+    cdef long collapsed = 0
+    if _huge or not _installed:
+        return -1
+    _huge = True
+    for k in range(_nregions):
+        used = REGION if k < _nregions - 1 else <size_t>(_next - _regions[k])
+        madvise(_regions[k], REGION, MADV_HUGEPAGE)
+        used = (used + HUGE - 1) // HUGE * HUGE
+        if used and madvise(_regions[k], used, MADV_COLLAPSE) == 0:
+            collapsed += used
+    return collapsed
+
+
 def installed():
     """Whether install() was done in this process."""
     return _installed
+
+
+def huge_pages():
+    """Whether huge() was done in this process."""
+    return _huge
 
 
 def stats():
