@@ -52,8 +52,8 @@ cdef bint _huge = False  # huge() was called
 
 
 cdef char* _region() noexcept nogil:
-    """A new region, aligned to a huge page and advised to be backed by huge pages; NULL
-    if the system has none to give."""
+    """A new region, aligned to a huge page (and advised to be backed by huge pages once
+    huge() was called); NULL if the system has none to give."""
     cdef char* raw = <char*>mmap(NULL, REGION + HUGE, PROT_READ | PROT_WRITE,
                                  MAP_PRIVATE | MAP_ANONYMOUS, -1, 0)
     if <void*>raw == MAP_FAILED:
@@ -115,7 +115,8 @@ cdef void _free(void* ctx, void* ptr, size_t size) noexcept nogil:
 
 
 def install():
-    """Take pymalloc's arenas from huge-page regions from now on; False if already so."""
+    """Cut pymalloc's arenas from regions of ours from now on (on ordinary pages until
+    huge()); False if already so."""
     global _installed
     cdef PyObjectArenaAllocator mine
     if _installed:
