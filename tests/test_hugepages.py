@@ -74,6 +74,16 @@ def test_nothing_is_installed_without_the_extension_or_when_switched_off():
         assert _child(code) == ["False", "False"]
 
 
+def test_nothing_is_installed_where_the_kernel_has_no_huge_pages():
+    code = (
+        "from conro.sim import hugepages as h\n"
+        "h.thp_mode = lambda path=h.THP: 'never'\n"
+        "print(h.install(), h.install_for(h.BIG), h.installed())"
+    )
+    assert _child(code) == ["False", "False", "False"]
+    assert _child(code.replace("'never'", "''")) == ["False", "False", "False"]
+
+
 @needs_pages
 def test_conro_run_puts_big_robots_on_huge_pages_only(tmp_path):
     small, big = tmp_path / "small.yaml", tmp_path / "big.yaml"
@@ -102,10 +112,16 @@ def test_arenas_come_on_huge_pages_and_freed_ones_are_used_again():
         "before = kb('AnonHugePages')\n"
         "objs = [(i, i + 1) for i in range(2_000_000)]\n"  # about 130 MB of small objects
         "regions, arenas, kept, size = _hugepages.stats()\n"
-        "print(kb('AnonHugePages') - before > 50_000, regions >= 2, size)\n"
+        "grew = kb('AnonHugePages') - before\n"
+        "print(grew > 50_000, regions >= 2, size)\n"
+        # every arena on a huge page but the newest region's last one or two: the regions
+        # are aligned to huge pages (each unaligned one would lose two of them)
+        "print(grew >= (arenas - 2) * size // 1024)\n"
+        "full = kb('Rss')\n"
         "del objs\n"
         "in_use = _hugepages.stats()[1]\n"
-        "print(_hugepages.stats()[2] > 0)\n"
+        # kept whole: their memory stays (returning half a huge page would split it)
+        "print(_hugepages.stats()[2] > 0, full - kb('Rss') < 50_000)\n"
         "objs = [(i, i + 2) for i in range(2_000_000)]\n"
         "again = _hugepages.stats()\n"
         "print(in_use < arenas, again[0] == regions, sum(b for a, b in objs[:3]))\n"
@@ -114,9 +130,11 @@ def test_arenas_come_on_huge_pages_and_freed_ones_are_used_again():
     assert out[:3] == ["True", "False", "True"]  # the second install does nothing
     assert out[3:5] == ["True", "True"]  # huge pages back the arenas, from regions
     assert int(out[5]) > 0
-    assert out[6] == "True"  # the arenas given back are kept for the next ones
+    assert out[6] == "True"  # all of them, but at the frontier
+    assert out[7] == "True"  # the arenas given back are kept for the next ones,
+    assert out[8] == "True"  # whole
     # and the next objects take them: no region more
-    assert out[7:] == ["True", "True", "9"]
+    assert out[9:] == ["True", "True", "9"]
 
 
 @needs_pages
@@ -137,13 +155,15 @@ def test_before_huge_pages_the_arenas_given_back_return_their_memory():
 def test_huge_pages_collapse_the_arenas_in_use():
     code = MEASURE + (
         "from conro.sim import hugepages, _hugepages\n"
+        "print(_hugepages.huge())\n"  # not before install
         "hugepages.install()\n"
         "objs = [(i, i + 1) for i in range(2_000_000)]\n"
         "before = kb('AnonHugePages')\n"
         "done = _hugepages.huge()\n"
         "print(done, kb('AnonHugePages') - before > 50_000, _hugepages.huge())\n"
     )
-    done, grew, again = _child(code)
+    early, done, grew, again = _child(code)
+    assert early == "-1"
     assert again == "-1"  # once
     if int(done) == 0:
         pytest.skip("this kernel cannot collapse pages (MADV_COLLAPSE: Linux 6.1 and later)")

@@ -9,8 +9,8 @@ under CPython's small-object allocator, a TLB entry covers 512 times as much of 
 What runs is unchanged: the same objects, the same bytes out; only where the allocator's
 memory comes from and how the kernel maps it.
 
-Measured (docs/performance.md, section 14): the event loop 9 to 15 % faster at 1,000,000
-modules, about 5 % at 300,000, nothing measurable at 100,000, where they cost 1 to 4 MiB
+Measured (docs/performance.md, section 14): the event loop 8 to 12 % faster at 1,000,000
+modules (as shipped, in paired runs), about 5 % at 300,000, nothing measurable at 100,000, where they cost 1 to 4 MiB
 of resident memory (the newest arena's huge page is resident whole).  They pay only if
 they are there before the scenario is read: a big robot's world is made in the arenas its
 reading left.  So `conro run` decides twice:
