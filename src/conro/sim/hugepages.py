@@ -12,9 +12,8 @@ memory comes from and how the kernel maps it.
 Measured (docs/performance.md, section 14): the event loop 8 to 12 % faster at 1,000,000
 modules (as shipped, in paired runs), about 5 % at 300,000, nothing measurable at
 100,000, where they cost 1 to 4 MiB of resident memory (the newest arena's huge page is
-resident whole).  They pay only if
-they are there before the scenario is read: a big robot's world is made in the arenas its
-reading left.  So `conro run` decides twice:
+resident whole).  They pay only if they are there before the scenario is read: a big
+robot's world is made in the arenas its reading left.  So `conro run` decides twice:
 
 * install_for_file(path), before reading the scenario: a file of BIG_FILE bytes or more
   is a big robot's (every module and link spelled out: 3.3 MB of YAML at 100,000
