@@ -18,9 +18,10 @@ and whether the robot agreed on one gait (`ok`), and when (`agreed`: the simulat
 the last module agreed).  The last lines compare the loop's cost per message at the
 largest size with the smallest.
 
-This machine's speed drifts by as much as 1.5 times over minutes, more than a 10,000-
-module run lasts: `--reps K` runs every row K times, the sizes in turn, and adds each
-row's medians (the growth line then compares medians).
+This machine's speed drifts by as much as twice over minutes, more than a 10,000-module
+run lasts (and that run the most: docs/performance.md section 14): `--reps K` runs every
+row K times, the sizes in turn, and adds each row's medians (the growth line then compares
+the medians, and each rep's two runs).
 
 The child is `conro.cli.main.entry(["run", FILE, "--out", RESULT])`, the `conro run`
 command itself; this script only wraps its `load_scenario`, `run_scenario`, the world's
@@ -275,7 +276,7 @@ def row_text(r, until):
         f"{r['n']:>9,} {r['at']:>7g} {until:>5g} {r['wall']:>8.1f} {r['cpu']:>8.1f} "
         f"{r['load']:>7.2f} {r['build']:>7.2f} {r['loop']:>8.1f} {r['events']:>11,} "
         f"{r['events'] / r['loop']:>9,.0f} "
-        f"{r['messages']:>10,} {1e6 * r['loop'] / max(1, r['messages']):>7.1f} "
+        f"{r['messages']:>10,} {1e6 * per_message(r):>7.1f} "
         f"{r['kib_per_module']:>10.2f} {r['agreed_at'] or float('nan'):>6.2f} "
         f"{'yes' if r['ok'] else 'NO':>3}"
     )
@@ -347,6 +348,7 @@ def main():
                     except RuntimeError as e:
                         print(f"{n:>9} {at:>7g} {until:>5g} failed: {e}", flush=True)
                         continue
+                    r["rep"] = rep
                     done.setdefault((n, at), []).append(r)
                     print(row_text(r, until), flush=True)
                     if args.json:
@@ -367,18 +369,30 @@ def main():
 
 
 def growth(done, sizes, runs):
-    """The loop's cost per message at the largest size against the smallest (medians)."""
+    """The loop's cost per message at the largest size against the smallest: the medians',
+    and with several reps each rep's own (its small and big runs minutes apart, where the
+    medians may come from different moments), which shows how far the machine moves it."""
     small, big = min(sizes), max(sizes)
     for at, _ in runs:
         if small == big or (small, at) not in done or (big, at) not in done:
             continue
         a, b = median_row(done[small, at]), median_row(done[big, at])
-        per_a = a["loop"] / max(1, a["messages"])
-        per_b = b["loop"] / max(1, b["messages"])
-        print(
+        per_a, per_b = per_message(a), per_message(b)
+        line = (
             f"task at {at:g}: the loop's µs a message {1e6 * per_b:.1f} at {big:,} modules, "
             f"{1e6 * per_a:.1f} at {small:,}: {per_b / per_a:.2f} times"
         )
+        bigs = {r["rep"]: r for r in done[big, at]}
+        pairs = [(r, bigs[r["rep"]]) for r in done[small, at] if r["rep"] in bigs]
+        if len(pairs) > 1:
+            each = ", ".join(f"{per_message(y) / per_message(x):.2f}" for x, y in pairs)
+            line += f" (rep by rep: {each})"
+        print(line)
+
+
+def per_message(r):
+    """A run's loop CPU seconds per message."""
+    return r["loop"] / max(1, r["messages"])
 
 
 if __name__ == "__main__":
