@@ -101,8 +101,10 @@ def main():
     if unchecked:  # a sample (bench/mutation_sample.py): the score is an estimate
         low, high = wilson(killed, n - total["equivalent"])
         print(
-            f"a sample: {n} of {n + unchecked} mutants tried; the score of all of them lies "
-            f"in {100 * low:.1f}–{100 * high:.1f} % (95 %, Wilson)"
+            f"{n} of {n + unchecked} mutants tried; if they are a random sample "
+            f"(make mutation-sample, not a stopped make mutation: mutmut tries first the "
+            f"mutants whose tests take least time in all), the score of all of them lies in "
+            f"{100 * low:.1f}–{100 * high:.1f} % (95 %, Wilson)"
         )
     left = [x for x, o in sorted(found.items()) if o not in KILLED and x not in equiv]
     if left:

@@ -463,6 +463,8 @@ def test_the_trees_heard_are_answered_best_key_first_whatever_the_connectors_say
     ctl.settled = True
     neg.replay_heard(0.1, [])
     assert neg.parent == B and neg.key == (0, 1, 1, 9)
+    # ... and the worse tree was never joined on the way (no EXPLORE of its key sent back)
+    assert [(c, k, msg[1]) for c, k, msg in ctl.take()] == [(F, K_EXPLORE, (0, 1, 1, 9))]
 
 
 def test_a_user_shape_rule_names_the_gait_of_counts_the_built_in_verdict_holds():
