@@ -463,7 +463,7 @@ def test_the_trees_heard_are_answered_best_key_first_whatever_the_connectors_say
     ctl.settled = True
     neg.replay_heard(0.1, [])
     assert neg.parent == B and neg.key == (0, 1, 1, 9)
-    # ... and the worse tree was never joined on the way (no EXPLORE of its key sent back)
+    # ... and the worse tree was never joined on the way (no EXPLORE of its key sent on)
     assert [(c, k, msg[1]) for c, k, msg in ctl.take()] == [(F, K_EXPLORE, (0, 1, 1, 9))]
 
 
