@@ -287,6 +287,7 @@ def median_row(rows):
     from statistics import median
 
     out = dict(rows[0])
+    out.pop("rep", None)  # (the rep a run was: not a median's)
     for key in ("wall", "cpu", "load", "build", "loop", "run", "run_wall", "kib_per_module"):
         out[key] = median(r[key] for r in rows)
     out["ok"] = all(r["ok"] for r in rows)
@@ -370,8 +371,9 @@ def main():
 
 def growth(done, sizes, runs):
     """The loop's cost per message at the largest size against the smallest: the medians',
-    and with several reps each rep's own (its small and big runs minutes apart, where the
-    medians may come from different moments), which shows how far the machine moves it."""
+    and with several reps each rep's own (its two runs made one after the other, where
+    the medians may pair runs of different moments), which shows how far the machine's
+    drift moves the figure."""
     small, big = min(sizes), max(sizes)
     for at, _ in runs:
         if small == big or (small, at) not in done or (big, at) not in done:

@@ -202,3 +202,17 @@ def test_a_run_is_the_same_bytes_with_and_without_huge_pages(tmp_path):
         assert got == ["0", "True" if flag == "1" else "False"]
         outs.append((out.read_bytes(), trace.read_bytes()))
     assert outs[0] == outs[1] == outs[2]
+
+
+@needs_pages
+def test_conro_run_decides_on_a_big_file_before_reading_it(tmp_path):
+    # A file of BIG_FILE bytes that does not load: the huge pages are on all the same, so
+    # they were decided before the reading (a big robot's world is built in its arenas).
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("# " + "x" * hugepages.BIG_FILE + "\nrobot: snake:3\n")
+    code = (
+        "from conro.cli.main import entry; from conro.sim import hugepages\n"
+        f"code = entry(['run', {str(bad)!r}])\n"
+        "print(code, hugepages.installed())"
+    )
+    assert _child(code, CONRO_HUGEPAGES="")[-2:] == ["2", "True"]

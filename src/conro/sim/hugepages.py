@@ -93,6 +93,9 @@ def install_for(modules: int) -> bool:
 
 
 def _on(big: bool) -> bool:
+    """install_for*'s decision: install() and huge() if `big` or forced.  Whether huge
+    pages are on now (installed() here means huge() was done; the extension's own
+    installed() only that its allocator is in place)."""
     if not big and os.environ.get("CONRO_HUGEPAGES", "") != "1":
         return installed()
     install()
