@@ -73,9 +73,11 @@ mutation: $(STAMP)
 	rm -rf mutants
 	find src -name '*.so' -delete; rm -f $(EXT)
 	$(BIN)/mutmut run; s=$$?; $(MAKE) $(EXT); exit $$s
+	$(BIN)/python bench/mutation_recheck.py
 	$(BIN)/python bench/mutation_score.py
 
-# The same on a seeded random sample of 1,000 mutants (about 40 minutes on two cores).
+# The same on a seeded random sample of 1,000 mutants (about an hour on two cores, and a
+# quarter of an hour more to try again the mutants mutmut stopped for time).
 mutation-sample: $(STAMP)
 	rm -rf mutants
 	find src -name '*.so' -delete; rm -f $(EXT)

@@ -42,6 +42,7 @@ def main():
     sample = sorted(names[: args.size])
     print(f"trying {len(sample)} of {len(names)} mutants (seed {args.seed})", flush=True)
     subprocess.run(MUTMUT + ["run", *children, *sample], check=True)
+    subprocess.run([sys.executable, "bench/mutation_recheck.py"], check=True)
     subprocess.run([sys.executable, "bench/mutation_score.py"], check=True)
 
 

@@ -4,12 +4,15 @@ Reads `mutmut results --all true`, counts the mutants of every core file by outc
 prints the score: mutants killed (a test failed, or the tests ran out of time) over all
 mutants, and over all mutants but the equivalent ones, those listed with the reason they
 change nothing observable in bench/equivalent_mutants.txt.  Every other survivor is listed.
+A mutant mutmut stopped for time takes the outcome bench/mutation_recheck.py found for it
+when tried again outside mutmut (mutants/recheck.json), if it was.
 
     python bench/mutation_score.py             # after mutmut run, in the same folder
     python bench/mutation_score.py --markdown  # the table of docs/reliability.md
 """
 
 import argparse
+import json
 import re
 import subprocess
 import sys
@@ -17,6 +20,7 @@ from collections import Counter, defaultdict
 from pathlib import Path
 
 EQUIVALENT = Path(__file__).with_name("equivalent_mutants.txt")
+RECHECK = Path(__file__).resolve().parent.parent / "mutants" / "recheck.json"
 KILLED = ("killed", "timeout")
 LINE = re.compile(r"^\s*(conro\.core\.[^:]+): (.+)$")
 
@@ -35,6 +39,20 @@ def results():
         if m:
             found[m.group(1)] = m.group(2).strip()
     return found
+
+
+def rechecked(found):
+    """Apply bench/mutation_recheck.py's verdicts to the mutants mutmut stopped for time;
+    returns how many it had tried again."""
+    if not RECHECK.exists():
+        return 0
+    verdicts = json.loads(RECHECK.read_text(encoding="utf-8"))
+    tried = 0
+    for name, verdict in verdicts.items():
+        if found.get(name) == "timeout":
+            found[name] = verdict
+            tried += 1
+    return tried
 
 
 def equivalents():
@@ -68,6 +86,8 @@ def main():
     found = results()
     if not found:
         raise SystemExit("no mutmut results here: run `make mutation` first")
+    timed_out = sum(1 for o in found.values() if o == "timeout")
+    tried_again = rechecked(found)
     equiv = equivalents()
     unchecked = sum(1 for o in found.values() if o == "not checked")
     found = {name: o for name, o in found.items() if o != "not checked"}
@@ -98,6 +118,18 @@ def main():
         f"{100 * killed / (n - total['equivalent']):.1f} % of the {n - total['equivalent']} "
         f"that are not equivalent ({total['equivalent']} equivalent)"
     )
+    if timed_out:
+        if tried_again == timed_out:
+            print(
+                f"the {timed_out} mutants mutmut stopped for time were tried again outside it "
+                f"(bench/mutation_recheck.py): their outcomes above are those runs'"
+            )
+        else:
+            print(
+                f"{timed_out - tried_again} of the {timed_out} mutants mutmut stopped for time "
+                f"are counted as killed without being tried again (run "
+                f"bench/mutation_recheck.py: a mutant every test passes can be stopped too)"
+            )
     if unchecked:  # a sample (bench/mutation_sample.py): the score is an estimate
         low, high = wilson(killed, n - total["equivalent"])
         print(

@@ -493,3 +493,32 @@ def test_a_task_given_before_settling_is_taken_up_at_the_settling_tick():
     assert ctl.pending is None
     assert [b for op, a, b in acts if op == NOTE and a == "initiate"] == [task]
     assert ctl.neg.task == task[0] and ctl.neg.total == 1  # alone: agreed at once
+
+
+def test_a_task_waiting_at_the_priority_of_a_tree_heard_is_taken_up_before_it():
+    """At the settling tick a waiting task of the heard tree's priority goes first (its
+    new generation wins), so the heard tree is never joined: no EXPLORE of it leaves."""
+    from conro.core.controller import Controller
+    from conro.core.messages import decode_explore
+    from conro.core.ports import B, F
+    from conro.core.registry import K_EXPLORE, TICK_KEY
+
+    p = LinkParams()
+    ctl = Controller(1, p)
+    sig = 4 * 77
+    for c in (F, B):
+        ctl.on_probe(0.0, c, sig + c)
+    ctl.start(0.0)
+    task = tasks.make_task("move", 1)
+    ctl.on_task(0.1, task)
+    heard = (1, 5, 3, 77)  # the same priority, an older generation
+    ctl._neg().on_explore(0.1, F, task[0], heard, B, [])
+    for c in (F, B):
+        ctl.on_probe(p.tick, c, sig + c)
+    ctl.on_timer(p.tick, TICK_KEY)
+    assert ctl.prober.settled and ctl.neg.parent == -1
+    assert ctl.neg.key[:3] == (1, 6, 4)
+    explores = {
+        c: [decode_explore(m)[1] for k, m in ctl.link.queue[c] if k == K_EXPLORE] for c in (F, B)
+    }
+    assert explores == {F: [ctl.neg.key], B: [ctl.neg.key]}

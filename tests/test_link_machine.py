@@ -285,6 +285,26 @@ def test_a_line_held_high_that_never_brings_data_is_an_absent_neighbour():
     assert owner.calls[-1] == ("link_absent", B)
 
 
+def test_a_frame_queued_while_the_neighbours_line_is_high_answers_that_line_first():
+    """IDLE with the line still High (the absent neighbour above): a frame queued now
+    does not raise a request of its own but answers the line, and waits in the queue."""
+    link, owner = make()
+    now = 0.0
+    out = []
+    link.on_line(now, B, 1, out)
+    while link.state(B) != L.IDLE:
+        (key,) = [k for op, k, _ in out if op == A.TIMER]
+        out = []
+        link.on_timer(now, B, key >> SLOT_BITS, out)
+    out = []
+    link.send(1.0, B, 9, b"x", out)
+    assert link.state(B) == L.ANS and out[0] == (A.LINE, B, 1)
+    assert timers(out) == [(B, P.t2 + P.frame_time(MAX_FRAME))]
+    (key,) = [k for op, k, _ in out if op == A.TIMER]
+    assert link.armed(B, key >> SLOT_BITS) and link.times()[L.DUE + B] == 1.0 + timers(out)[0][1]
+    assert link.queue[B] == [(9, b"x")]
+
+
 def _deliver(link, c, seq, fresh, sig, payload=b"p"):
     """The neighbour requests (A), we answer (B), it drops its line (C), the frame comes."""
     out = []
@@ -293,6 +313,25 @@ def _deliver(link, c, seq, fresh, sig, payload=b"p"):
     out = []
     link.on_frame(0.01, c, encode_frame(9, seq, payload, fresh, sig), out)
     return out
+
+
+def test_a_frame_delivered_starts_the_count_of_answers_without_data_again():
+    """An answer that brings a frame clears the empty answers before it, so a line held
+    High afterwards has its max_tries whole before it is an absent neighbour."""
+    link, owner = make()
+    link.set_field(L.RX_TRIES + B, 3)  # three answers in a row brought nothing
+    _deliver(link, B, 0, 1, 7)
+    assert link.fields()[L.RX_TRIES + B] == 0
+    now = 1.0
+    out = []
+    link.on_line(now, B, 1, out)
+    expiries = 0
+    while link.state(B) != L.IDLE:
+        (key,) = [k for op, k, _ in out if op == A.TIMER]
+        out = []
+        link.on_timer(now, B, key >> SLOT_BITS, out)
+        expiries += link.state(B) in (L.BACKOFF, L.IDLE)
+    assert expiries == P.max_tries and owner.calls[-1] == ("link_absent", B)
 
 
 def test_a_good_frame_is_acknowledged_and_handed_up_once():

@@ -191,7 +191,8 @@ def test_a_worse_tree_from_a_new_connector_is_refused_and_waited_for_while_activ
     neg.on_explore(0.1, L, MOVE, SMALL, B, [])  # l was not in our tree: a late neighbour
     ((c, kind, (_, key, info)),) = ctl.take()
     assert (c, kind, key) == (L, K_EXPLORE, neg.key) and info & 3 == L
-    assert neg.sent & 1 << L and neg.waiting & 1 << L  # it will join us and report
+    # it will join us and report, and f still owes its answer
+    assert neg.sent == neg.waiting == 1 << F | 1 << L
 
 
 def test_a_worse_tree_from_a_new_connector_after_we_reported_is_refused_not_waited_for():
@@ -272,6 +273,20 @@ def test_a_spine_module_behind_a_spine_modules_f_starts_no_new_piece():
     assert counts[4:] == (1, 0)
 
 
+def test_a_spine_module_whose_back_neighbour_left_starts_a_piece_of_its_own():
+    """What it knew of the module behind it (a spine module's f, in an earlier tree) no
+    longer counts once its back connector is not linked."""
+    neg, ctl = neg_with(1 << B | 1 << L | 1 << R)
+    neg.on_explore(0.0, B, MOVE, BIG, F | 4, [])  # behind: a spine module's f
+    ctl.topology = 1 << L | 1 << R  # ... which leaves
+    better = (6, 0, 0, 0)
+    neg.on_explore(1.0, L, MOVE, better, R | 4, [])
+    ctl.take()
+    neg.on_echo(1.1, R, better, L, (1, 1, 0, 0, 0, 0), 0, (0, 0, 0, 0), [])
+    ((c, _, (_, _, counts, _, _)),) = ctl.take()
+    assert c == L and counts[4:] == (1, 1)  # one spine module, and the piece it starts
+
+
 def test_a_report_of_a_tree_we_left_is_ignored():
     neg, ctl = neg_with(1 << F)
     neg.give(0.0, MOVE, 0, [])
@@ -317,6 +332,19 @@ def test_the_lead_is_capped_and_the_first_sync_waits_for_a_long_start_wave():
     assert neg.lead == MAX_LEAD
     (sync,) = [d for op, k, d in out if op == 4]
     assert sync == 1.5 * wave > SYNC_PERIOD
+
+
+def test_the_first_sync_waits_a_period_while_one_and_a_half_waves_are_shorter():
+    for height in (80, 126):  # waves of 82 and 128 hops: 4.2 and 6.5 s
+        neg, ctl = neg_with(1 << F)
+        neg.give(0.0, MOVE, 0, [])
+        out = []
+        counts = (height + 1, 2 * height, height, 0, 0, 0)
+        neg.on_echo(0.1, F, neg.key, B, counts, 0, (0, 0, 0, 0), out)
+        wave = (height + 2) * ctl.hop_time(START_SIZE)
+        assert 1.5 * wave < SYNC_PERIOD < 2.5 * wave
+        (sync,) = [d for op, k, d in out if op == 4]
+        assert sync == SYNC_PERIOD, height
 
 
 def test_a_loop_rolls_and_a_spine_of_two_walks_on_four_legs():
