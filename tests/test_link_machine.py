@@ -5,6 +5,8 @@ is armed for how long, what the owner is told.  Together with the end-to-end tes
 test_link.py they pin the handshake, the copies, the back-offs and the give-up paths.
 """
 
+import pytest
+
 from conro.core import actions as A
 from conro.core import link as L
 from conro.core.controller import Controller
@@ -315,23 +317,25 @@ def _deliver(link, c, seq, fresh, sig, payload=b"p"):
     return out
 
 
-def test_a_frame_delivered_starts_the_count_of_answers_without_data_again():
-    """An answer that brings a frame clears the empty answers before it, so a line held
-    High afterwards has its max_tries whole before it is an absent neighbour."""
+@pytest.mark.parametrize("c", [B, F])
+def test_a_frame_delivered_starts_the_count_of_answers_without_data_again(c):
+    """An answer that brings a frame clears the empty answers before it (its own
+    connector's), so a line held High afterwards has its max_tries whole before it is an
+    absent neighbour."""
     link, owner = make()
-    link.set_field(L.RX_TRIES + B, 3)  # three answers in a row brought nothing
-    _deliver(link, B, 0, 1, 7)
-    assert link.fields()[L.RX_TRIES + B] == 0
+    link.set_field(L.RX_TRIES + c, 3)  # three answers in a row brought nothing
+    _deliver(link, c, 0, 1, 7)
+    assert link.fields()[L.RX_TRIES + c] == 0
     now = 1.0
     out = []
-    link.on_line(now, B, 1, out)
+    link.on_line(now, c, 1, out)
     expiries = 0
-    while link.state(B) != L.IDLE:
+    while link.state(c) != L.IDLE:
         (key,) = [k for op, k, _ in out if op == A.TIMER]
         out = []
-        link.on_timer(now, B, key >> SLOT_BITS, out)
-        expiries += link.state(B) in (L.BACKOFF, L.IDLE)
-    assert expiries == P.max_tries and owner.calls[-1] == ("link_absent", B)
+        link.on_timer(now, c, key >> SLOT_BITS, out)
+        expiries += link.state(c) in (L.BACKOFF, L.IDLE)
+    assert expiries == P.max_tries and owner.calls[-1] == ("link_absent", c)
 
 
 def test_a_good_frame_is_acknowledged_and_handed_up_once():
