@@ -269,35 +269,32 @@ def test_an_answer_with_no_data_in_t2_backs_off_and_lets_the_line_fall():
 
 def test_a_line_held_high_that_never_brings_data_is_an_absent_neighbour():
     link, owner = make()
-    now = 0.0
+    assert _line_held_high(link, B, 0.0) == P.max_tries
+    assert owner.calls[-1] == ("link_absent", B)
+
+
+def _line_held_high(link, c, now):
+    """The neighbour's line on c rises and stays High with no frame until the link takes
+    it for an absent neighbour; returns how many times T2 ran out."""
     out = []
-    link.on_line(now, B, 1, out)
+    link.on_line(now, c, 1, out)
     expiries = 0
-    while link.state(B) != L.IDLE:
+    while link.state(c) != L.IDLE:
         (key,) = [k for op, k, _ in out if op == A.TIMER]
         out = []
-        link.on_timer(now, B, key >> SLOT_BITS, out)  # T2 ran out; the line is still High
-        expiries += 1
-        if link.state(B) == L.BACKOFF:
-            (key,) = [k for op, k, _ in out if op == A.TIMER]
-            out = []
-            link.on_timer(now, B, key >> SLOT_BITS, out)  # back-off over: answer the line again
-            assert link.state(B) == L.ANS
-    assert expiries == P.max_tries
-    assert owner.calls[-1] == ("link_absent", B)
+        link.on_timer(now, c, key >> SLOT_BITS, out)
+        if link.state(c) in (L.BACKOFF, L.IDLE):
+            expiries += 1  # T2 ran out; the line is still High
+        else:
+            assert link.state(c) == L.ANS  # back-off over: the line answered again
+    return expiries
 
 
 def test_a_frame_queued_while_the_neighbours_line_is_high_answers_that_line_first():
     """IDLE with the line still High (the absent neighbour above): a frame queued now
     does not raise a request of its own but answers the line, and waits in the queue."""
     link, owner = make()
-    now = 0.0
-    out = []
-    link.on_line(now, B, 1, out)
-    while link.state(B) != L.IDLE:
-        (key,) = [k for op, k, _ in out if op == A.TIMER]
-        out = []
-        link.on_timer(now, B, key >> SLOT_BITS, out)
+    _line_held_high(link, B, 0.0)
     out = []
     link.send(1.0, B, 9, b"x", out)
     assert link.state(B) == L.ANS and out[0] == (A.LINE, B, 1)
@@ -326,16 +323,8 @@ def test_a_frame_delivered_starts_the_count_of_answers_without_data_again(c):
     link.set_field(L.RX_TRIES + c, 3)  # three answers in a row brought nothing
     _deliver(link, c, 0, 1, 7)
     assert link.fields()[L.RX_TRIES + c] == 0
-    now = 1.0
-    out = []
-    link.on_line(now, c, 1, out)
-    expiries = 0
-    while link.state(c) != L.IDLE:
-        (key,) = [k for op, k, _ in out if op == A.TIMER]
-        out = []
-        link.on_timer(now, c, key >> SLOT_BITS, out)
-        expiries += link.state(c) in (L.BACKOFF, L.IDLE)
-    assert expiries == P.max_tries and owner.calls[-1] == ("link_absent", c)
+    assert _line_held_high(link, c, 1.0) == P.max_tries
+    assert owner.calls[-1] == ("link_absent", c)
 
 
 def test_a_good_frame_is_acknowledged_and_handed_up_once():
