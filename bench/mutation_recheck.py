@@ -1,16 +1,16 @@
 """Mutants that mutmut stopped for time, tried again outside mutmut.
 
 mutmut stops a mutant's tests after (their estimated time + 1 s) × `timeout_multiplier` of
-wall time and counts it as killed, as if it had made a test loop.  Under mutmut the tests
+wall time and counts it as killed, as if it had made a test loop. Under mutmut the tests
 can run longer than that for a mutant every test passes (those of `Negotiation.__init__`,
-estimated at 33 s, were still running at 103 s), so survivors can be counted as killed:
-on the code of 54feca9, 62 of a sample's 1,001 mutants were stopped for time, and almost
-all of them survived when tried again alone.  This
-applies each one's diff (`mutmut show`) to a copy of the pure-Python package, runs the
-same tests as mutmut (pyproject.toml's `[tool.mutmut]` selection) with a wall limit of ten
-times the unmutated run, and writes what came out to `mutants/recheck.json`, which
-`bench/mutation_score.py` reads: `killed` (a test failed), `survived` (every test passed)
-or `timeout` (still running at the limit: a loop).
+estimated at 33 s, were still running at 103 s), so survivors can be counted as killed: on
+the code of 54feca9, 62 of a sample's 1,001 mutants were stopped for time, and almost all
+of them survived when tried again alone. This applies each one's diff (`mutmut show`) to a
+copy of the pure-Python package, runs the same tests as mutmut (pyproject.toml's
+`[tool.mutmut]` selection) with a wall limit of ten times the unmutated run, and writes
+what came out to `mutants/recheck.json`, which `bench/mutation_score.py` reads: `killed`
+(a test failed), `survived` (every test passed) or `timeout` (still running at the limit:
+a loop).
 
     python bench/mutation_recheck.py            # after mutmut run, in the same folder
     python bench/mutation_recheck.py NAME ...   # these mutants only (added to the file)
