@@ -59,26 +59,37 @@ def _indent(line):
     return line[: len(line) - len(line.lstrip())]
 
 
+def _first(lines, at, want):
+    """The first k from `at` on where the lines `want` stand, compared without
+    indentation; a str `want` (or a tuple of them): the first line that starts so."""
+    for k in range(at, len(lines)):
+        if isinstance(want, list):
+            if [x.strip() for x in lines[k : k + len(want)]] == want:
+                return k
+        elif lines[k].lstrip().startswith(want):
+            return k
+    raise ValueError(f"not found from line {at + 1} on: {want!r}")
+
+
 def apply(name, diff, package):
     """Write mutant `name` into the copy of the package at `package`.  The diff's lines are
     matched by their text without indentation (mutmut shows the function dedented, its
     docstring's lines not), from the function's def on; a line put in keeps its indentation
     relative to the line before it in the diff."""
     path = [line[4:].strip() for line in diff.splitlines() if line.startswith("--- ")][0]
-    cls, func = FUNCTION.match(name.split(".", 3)[3]).groups()
+    m = FUNCTION.match(name.split(".", 3)[3])
+    if m is None:
+        raise ValueError(f"not a mutant's name: {name}")
+    cls, func = m.groups()
     target = package / "conro" / "core" / Path(path).name
     lines = target.read_text(encoding="utf-8").split("\n")
     at = 0
     if cls:
-        at = next(k for k, x in enumerate(lines) if x.startswith(f"class {cls}"))
-    at = next(k for k in range(at, len(lines)) if lines[k].lstrip().startswith(f"def {func}("))
+        at = _first(lines, 0, (f"class {cls}(", f"class {cls}:"))
+    at = _first(lines, at, f"def {func}(")
     for hunk in hunks(diff):
         old = [x.strip() for kind, x in hunk if kind != "+"]
-        k = next(
-            k
-            for k in range(at, len(lines) - len(old) + 1)
-            if [x.strip() for x in lines[k : k + len(old)]] == old
-        )
+        k = _first(lines, at, old)
         out, i, here, there = [], k, "", ""  # the indentation in the file, in the diff
         for kind, x in hunk:
             if kind != "+":
@@ -102,10 +113,14 @@ def pure_copy(into):
     )
 
 
-def run_tests(package, limit):
-    """The mutmut selection against the package at `package`: (outcome, seconds)."""
+def selection():
+    """pytest's arguments for the tests mutmut runs (pyproject.toml's `[tool.mutmut]`)."""
     cfg = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["mutmut"]
-    args = cfg["pytest_add_cli_args"] + cfg["pytest_add_cli_args_test_selection"]
+    return cfg["pytest_add_cli_args"] + cfg["pytest_add_cli_args_test_selection"]
+
+
+def run_tests(package, limit, args):
+    """The tests of `args` against the package at `package`: (outcome, seconds)."""
     env = {**os.environ, "PYTHONPATH": str(package)}
     start = time.monotonic()
     try:
@@ -121,7 +136,7 @@ def run_tests(package, limit):
     return ("survived" if r.returncode == 0 else "killed"), time.monotonic() - start
 
 
-def check(name, limit):
+def check(name, limit, args):
     diff = subprocess.run(
         MUTMUT + ["show", name], capture_output=True, text=True, check=True
     ).stdout
@@ -129,7 +144,7 @@ def check(name, limit):
         package = Path(tmp)
         pure_copy(package)
         apply(name, diff, package)
-        return run_tests(package, limit)
+        return run_tests(package, limit, args)
 
 
 def main():
@@ -141,14 +156,16 @@ def main():
     if not names:
         print("no mutant was stopped for time")
         return
+    tests = selection()
     with tempfile.TemporaryDirectory() as tmp:
         pure_copy(Path(tmp))
-        outcome, clean = run_tests(Path(tmp), None)
+        outcome, clean = run_tests(Path(tmp), None, tests)
     if outcome != "survived":
         raise SystemExit("the unmutated tests fail: fix them before re-checking mutants")
     limit = 10 * clean
     print(f"trying again {len(names)} mutants outside mutmut (limit {limit:.0f} s each)")
     results = {}
+    failed = []  # (name, error): a mutant mutmut cannot show, or whose diff does not apply
     todo = list(names)
     lock = threading.Lock()
 
@@ -158,7 +175,12 @@ def main():
                 if not todo:
                     return
                 name = todo.pop(0)
-            outcome = check(name, limit)
+            try:
+                outcome = check(name, limit, tests)
+            except (subprocess.CalledProcessError, ValueError) as e:
+                with lock:
+                    failed.append((name, repr(e)))
+                continue
             with lock:
                 results[name] = outcome
 
@@ -173,6 +195,9 @@ def main():
     OUT.write_text(text + "\n", encoding="utf-8")
     for name, (outcome, seconds) in sorted(results.items()):
         print(f"  {outcome:8} {seconds:5.0f} s  {name}")
+    if failed:
+        lines = "\n".join(f"  {name}: {error}" for name, error in sorted(failed))
+        raise SystemExit(f"{len(failed)} mutants could not be tried again:\n{lines}")
 
 
 if __name__ == "__main__":
